@@ -1,0 +1,136 @@
+// dustwake::Case: the validated, immutable description of one simulation.
+//
+// A Case is built only by parse_case() (src/case/), which checks every value against its
+// allowed range and rejects unknown keys; code that receives a Case may rely on it being
+// valid. All quantities are SI (metres, seconds, kilograms, radians unless a name says _deg).
+// The TOML key that sets each field is given in its comment.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace dustwake {
+
+using Vec3Array = std::array<double, 3>;
+
+/// Thrown by parse_case() with a message that names the key, the bad value and the allowed range.
+class CaseError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct RunSettings {
+  double duration_s = 3.0;  ///< run.duration_s: simulated time, s, (0, 3600]
+  std::uint64_t seed = 1;   ///< run.seed: seed of every random stream, >= 0
+  int threads = 0;          ///< run.threads: OpenMP threads, 0 = all cores, [0, 1024]
+};
+
+struct AirSettings {
+  double density_kg_m3 = 1.225;   ///< air.density_kg_m3: rho, (0, 10]
+  double viscosity_pa_s = 1.81e-5;  ///< air.viscosity_pa_s: dynamic viscosity mu, (0, 1e-3]
+  double gravity_mps2 = 9.81;     ///< air.gravity_mps2: g, [0, 100]
+  Vec3Array wind_mps{0.0, 0.0, 0.0};  ///< air.wind_mps: uniform wind, m/s, each |.| <= 100
+  double kinematic_viscosity() const { return viscosity_pa_s / density_kg_m3; }
+};
+
+/// Two-dimensional section polar. Defaults: NACA 23012 (Abbott & von Doenhoff, Re ~ 6e6):
+/// lift slope 0.104 /deg, zero-lift angle -1.2 deg, cl_max 1.6; drag polar of the hover
+/// form cd = cd0 + cd1 alpha + cd2 alpha^2 (Leishman, Principles of Helicopter Aerodynamics).
+struct AirfoilPolar {
+  double lift_slope_per_rad = 5.96;  ///< rotor.N.airfoil.lift_slope_per_rad, (0, 10]
+  double zero_lift_deg = -1.2;       ///< rotor.N.airfoil.zero_lift_deg, [-10, 10]
+  double cl_max = 1.6;               ///< rotor.N.airfoil.cl_max (stall), (0, 3]
+  double cl_min = -1.2;              ///< rotor.N.airfoil.cl_min, [-3, 0)
+  double cd0 = 0.0087;               ///< rotor.N.airfoil.cd0, [0, 0.5]
+  double cd1 = -0.0216;              ///< rotor.N.airfoil.cd1 per rad, [-1, 1]
+  double cd2 = 0.400;                ///< rotor.N.airfoil.cd2 per rad^2, [0, 10]
+};
+
+enum class Rotation { ccw, cw };  ///< seen from above (from +z)
+
+struct RotorSpec {
+  std::string name;              ///< rotor.N.name, free text (default "rotorN")
+  int blades = 4;                ///< rotor.N.blades, [1, 12]
+  double radius_m = 4.912;       ///< rotor.N.radius_m, (0, 100]
+  double chord_m = 0.27;         ///< rotor.N.chord_m, (0, radius_m)
+  double root_cutout = 0.22;     ///< rotor.N.root_cutout, fraction of R, [0, 0.9]
+  double twist_deg = -6.2;       ///< rotor.N.twist_deg, linear twist root to tip, [-45, 45]
+  double rpm = 424.0;            ///< rotor.N.rpm, (0, 1e5]
+  Rotation rotation = Rotation::ccw;  ///< rotor.N.rotation, "ccw" | "cw" seen from above
+  /// rotor.N.hub_m: hub position, z >= 0 (ground at z = 0), z > 0 when ground.images is true
+  Vec3Array hub_m{0.0, 0.0, 4.912};
+  Vec3Array hub_velocity_mps{0.0, 0.0, 0.0};  ///< rotor.N.hub_velocity_mps, any finite
+  double azimuth0_deg = 0.0;     ///< rotor.N.azimuth0_deg: blade 1 azimuth at t = 0, any finite
+  /// Exactly one of these two is set. rotor.N.collective_deg [-20, 40] holds theta_0;
+  /// rotor.N.trim_thrust_N (0, 1e7] trims theta_0 out of ground effect to that thrust.
+  std::optional<double> collective_deg;
+  std::optional<double> trim_thrust_N;
+  double collective_ref = 0.75;  ///< rotor.N.collective_ref: r/R where theta_0 applies, [0, 1]
+  int stations = 12;             ///< rotor.N.stations: lifting-line panels, [10, 100]
+  AirfoilPolar airfoil;          ///< rotor.N.airfoil: the [rotor.airfoil] sub-table
+};
+
+enum class TrailedModel { tip_root, full_sheet };
+
+struct WakeSettings {
+  double azimuth_step_deg = 15.0;  ///< wake.azimuth_step_deg: emission step, [1, 45]
+  double turns = 21.0;             ///< wake.turns: wake age kept, rotor turns, (0, 200]
+  TrailedModel trailed = TrailedModel::tip_root;  ///< wake.trailed: "tip_root" | "full_sheet"
+  double core_radius_chords = 0.1;   ///< wake.core_radius_chords: r_0 / chord, (0, 5]
+  double squire_delta = 100.0;       ///< wake.squire_delta: turbulent-viscosity factor, [1, 1e4]
+  double rtol = 1e-4;                ///< wake.rtol: ARKODE relative tolerance, [1e-10, 1e-1]
+  double atol_m = 1e-4;              ///< wake.atol_m: ARKODE absolute tolerance, m, [1e-12, 1]
+};
+
+struct GroundSettings {
+  bool images = true;  ///< ground.images: method of images for the plane z = 0
+  /// ground.bl_thickness_m: boundary-layer edge delta, m, (0, 10]; absent = 0.05 R of rotor 0.
+  std::optional<double> bl_thickness_m;
+};
+
+struct OutputSettings {
+  double average_turns = 3.0;  ///< output.average_turns: groundwash averaging, turns, (0, 200]
+  double grid_extent_over_R = 3.0;  ///< output.grid_extent_over_R: grid half-width/R, (0, 100]
+  int grid_points = 61;           ///< output.grid_points: ground grid points per side, [3, 1001]
+  bool wake_snapshot = true;      ///< output.wake_snapshot: write wake.vtp at the end
+};
+
+/// [ground_effect]: run the case at each hub height (and out of ground effect) and compare.
+struct GroundEffectSweep {
+  std::vector<double> z_over_R{0.75, 1.0, 1.5, 2.0};  ///< ground_effect.z_over_R, each in [0.3, 20]
+  double revolutions = 10.0;  ///< ground_effect.revolutions: simulated turns per height, (0, 200]
+};
+
+struct Case {
+  std::string source;  ///< where the case came from (file name or "<default>")
+  RunSettings run;
+  AirSettings air;
+  std::vector<RotorSpec> rotors;  ///< [[rotor]]: zero or more rotors
+  WakeSettings wake;
+  GroundSettings ground;
+  OutputSettings output;
+  std::optional<GroundEffectSweep> ground_effect;
+
+  /// Boundary-layer edge height: ground.bl_thickness_m or 0.05 R of the first rotor (SPEC 2).
+  double bl_thickness_m() const {
+    if (ground.bl_thickness_m) return *ground.bl_thickness_m;
+    return rotors.empty() ? 0.25 : 0.05 * rotors.front().radius_m;
+  }
+};
+
+/// Parses and validates a TOML case. `overrides` are "key=value" strings (value in TOML
+/// syntax, e.g. "rotor.0.hub_m=[0,0,9.8]") applied before validation. Throws CaseError.
+Case parse_case(const std::string& toml_text, const std::vector<std::string>& overrides = {},
+                const std::string& source_name = "<string>");
+
+/// Reads a file and calls parse_case(). Throws CaseError (also for an unreadable file).
+Case load_case_file(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// The embedded default case: the text of examples/bo105_hige.toml, compiled in.
+const char* default_case_text();
+
+}  // namespace dustwake

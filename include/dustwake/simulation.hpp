@@ -1,0 +1,94 @@
+// dustwake::Simulation: the rotors and their free-vortex wake in ground effect, stepped in time.
+//
+// One step t -> t + dt (dt = the wake's emission step, wake.azimuth_step_deg of rotation):
+//  1. the lifting line of every blade is solved against the current wake (fixed point on
+//     the bound circulation, all rotors together), giving the loads;
+//  2. every blade emits a row of wake markers carrying that circulation;
+//  3. SUNDIALS ARKODE moves all free markers with the local velocity (wind + induced, the
+//     ground by images) from t to t + dt;
+//  4. markers older than wake.turns rotor turns are dropped.
+// A Simulation owns all of its state: separate simulations never touch each other. Not
+// thread-safe for concurrent calls on one object; const queries may run concurrently.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "dustwake/case.hpp"
+
+namespace dustwake {
+
+/// Instantaneous loads of one rotor at the last solved step.
+struct RotorResult {
+  double thrust_N = 0.0;          ///< along +z
+  double torque_Nm = 0.0;
+  double power_W = 0.0;           ///< shaft power Omega Q
+  double induced_power_W = 0.0;
+  double profile_power_W = 0.0;
+  double CT = 0.0;                ///< T / (rho pi R^2 (Omega R)^2)
+  double CP = 0.0;
+  double collective_deg = 0.0;    ///< theta_0 at rotor.collective_ref
+  double induced_power_factor = 0.0;  ///< kappa = P_induced / (T v_h), v_h = sqrt(T/(2 rho A))
+};
+
+/// A wake filament as a polyline (for snapshots): points in m, per-segment values.
+struct FilamentSnapshot {
+  std::vector<std::array<double, 3>> points;
+  std::vector<double> gamma;        ///< circulation along the polyline, m^2/s
+  std::vector<double> core_radius;  ///< m
+  int rotor = 0;
+};
+
+/// Which quantity a rotor's collective is trimmed to, once per rotor revolution.
+enum class TrimTarget { none, thrust, induced_power };
+
+class Simulation {
+ public:
+  /// Builds the simulation at t = 0 with no wake (impulsive start). Each rotor's collective
+  /// is rotor.collective_deg, or for a rotor with trim_thrust_N the blade-element estimate
+  /// with that thrust as the trim target (use trim_collectives_out_of_ground_effect() to
+  /// trim first and hold). Throws CaseError if the case cannot be simulated.
+  explicit Simulation(const Case& c);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  void step();                       ///< advances by dt()
+  double time() const;               ///< s
+  double dt() const;                 ///< s
+  long steps() const;
+  double revolution_period() const;  ///< s, of rotor 0 (or dt when there is no rotor)
+
+  std::vector<RotorResult> rotor_results() const;
+  std::size_t rotor_count() const;
+  void set_collective_deg(std::size_t rotor, double collective_deg);
+  /// Trims `rotor`'s collective toward `value` (N for thrust, W for induced power), updated
+  /// once per revolution from the revolution's mean. TrimTarget::none holds the collective.
+  void set_trim_target(std::size_t rotor, TrimTarget target, double value);
+  /// True when the last full revolution's mean was within `tolerance` (relative) of target.
+  bool trim_converged(std::size_t rotor, double tolerance) const;
+  /// Mean loads over the last completed revolution of rotor 0.
+  std::vector<RotorResult> revolution_mean() const;
+
+  /// Air velocity (wind + induced by all wakes and blades, images included), m/s, at the n
+  /// points (3 n doubles each, x0 y0 z0 x1 ...).
+  void velocity(const double* points, std::size_t n, double* velocity) const;
+
+  std::size_t markers() const;       ///< free wake markers now
+  long rhs_evaluations() const;      ///< ARKODE right-hand-side calls so far
+  std::vector<FilamentSnapshot> wake_snapshot() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Trims every rotor that has trim_thrust_N out of ground effect (images off) with the case's
+/// wake, over at most `max_revolutions` turns; returns the collective of every rotor, deg
+/// (rotors with collective_deg keep theirs). Throws CaseError if a trim does not converge.
+std::vector<double> trim_collectives_out_of_ground_effect(const Case& c,
+                                                          double max_revolutions = 16.0);
+
+}  // namespace dustwake

@@ -1,0 +1,456 @@
+// parse_case() and load_case_file(): TOML text -> validated dustwake::Case.
+//
+// Order of work: parse (syntax errors with line:column), apply overrides, reject unknown keys
+// (a misspelt key is the likeliest cause of any later error, so it is reported first), then
+// read every section with its range checks, then the checks that span keys.
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include <toml++/toml.h>
+
+#include "case/key_schema.hpp"
+#include "case/overrides.hpp"
+#include "dustwake/case.hpp"
+
+namespace dustwake {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string format_number(double x) {
+  std::ostringstream os;
+  os << x;  // %g style: 1e5 -> 100000, 1e-10 -> 1e-10
+  return os.str();
+}
+
+/// An allowed interval of values; either end may be open or infinite.
+struct Range {
+  double lo = -kInf;
+  double hi = kInf;
+  bool lo_open = false;
+  bool hi_open = false;
+  std::string note;  ///< why the range is what it is, where that is not obvious
+
+  bool contains(double x) const {
+    return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
+  }
+
+  /// Completes "must be ...": "in (0, 100000]", ">= 0", "< 5".
+  std::string describe() const {
+    std::string s;
+    if (hi == kInf) {
+      s = (lo_open ? "> " : ">= ") + format_number(lo);
+    } else if (lo == -kInf) {
+      s = (hi_open ? "< " : "<= ") + format_number(hi);
+    } else {
+      s = std::string("in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " +
+          format_number(hi) + (hi_open ? ")" : "]");
+    }
+    return note.empty() ? s : s + " (" + note + ")";
+  }
+};
+
+Range closed(double lo, double hi) { return {lo, hi, false, false, {}}; }     // [lo, hi]
+Range left_open(double lo, double hi) { return {lo, hi, true, false, {}}; }   // (lo, hi]
+Range right_open(double lo, double hi) { return {lo, hi, false, true, {}}; }  // [lo, hi)
+Range open(double lo, double hi) { return {lo, hi, true, true, {}}; }         // (lo, hi)
+Range any_finite() { return {}; }
+Range with_note(Range r, std::string note) {
+  r.note = std::move(note);
+  return r;
+}
+
+/// A value as the user wrote it, for messages: 1.5, "x", [ 0, 0, -1 ].
+std::string show(const toml::node& n) {
+  if (n.is_table()) return "{...}";
+  // toml++ would print a string as 'x'; TOML basic strings are the common form.
+  if (const toml::value<std::string>* s = n.as_string()) return toml_basic_string(s->get());
+  if (const toml::array* arr = n.as_array()) {
+    const bool has_tables =
+        std::any_of(arr->begin(), arr->end(), [](const toml::node& e) { return e.is_table(); });
+    if (has_tables) return "[...]";
+  }
+  std::ostringstream os;
+  n.visit([&os](const auto& concrete) { os << concrete; });
+  return os.str();
+}
+
+/// Throws CaseError prefixed with where the offending value came from: "file:line: " for the
+/// case text, "override 'key=value': " for a value set by an override.
+class Reporter {
+ public:
+  explicit Reporter(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const toml::node* at, const std::string& message) const {
+    throw CaseError(where(at) + message);
+  }
+
+ private:
+  std::string where(const toml::node* at) const {
+    if (at) {
+      const toml::source_region& src = at->source();
+      if (src.path && *src.path != source_) return *src.path + ": ";
+      if (src.begin.line > 0) return source_ + ":" + std::to_string(src.begin.line) + ": ";
+    }
+    return source_ + ": ";
+  }
+
+  std::string source_;
+};
+
+/// Reads the keys of one table (which may be absent: then every key takes its default).
+/// Every key asked for must be in the key schema, and finish() checks every schema key was
+/// asked for, so key_schema.cpp and the readers below cannot drift apart.
+class Section {
+ public:
+  Section(const Reporter& reporter, const toml::table* table, std::string prefix,
+          CaseTable kind)
+      : reporter_(reporter),
+        table_(table),
+        prefix_(std::move(prefix)),
+        keys_(case_table_keys(kind)),
+        read_(keys_.size(), false) {}
+
+  const toml::table* table() const { return table_; }
+  std::string full(const std::string& key) const { return prefix_ + key; }
+
+  /// The raw node of a key, or nullptr when absent.
+  const toml::node* raw(const std::string& key) {
+    const auto it = std::find(keys_.begin(), keys_.end(), key);
+    if (it == keys_.end())
+      throw std::logic_error("case parser reads '" + full(key) + "', not in the key schema");
+    read_[static_cast<std::size_t>(it - keys_.begin())] = true;
+    return table_ ? table_->get(key) : nullptr;
+  }
+
+  double number(const std::string& key, double fallback, const Range& range) {
+    const toml::node* n = raw(key);
+    if (!n) {
+      // Defaults are in range except where the range depends on another key (chord < radius).
+      if (!range.contains(fallback))
+        reporter_.fail(table_, full(key) + " = " + format_number(fallback) +
+                                   " (the default): must be " + range.describe());
+      return fallback;
+    }
+    return checked(key, *n, *n, to_number(key, *n), range, "must be ");
+  }
+
+  std::optional<double> optional_number(const std::string& key, const Range& range) {
+    const toml::node* n = raw(key);
+    if (!n) return std::nullopt;
+    return checked(key, *n, *n, to_number(key, *n), range, "must be ");
+  }
+
+  std::int64_t integer(const std::string& key, std::int64_t fallback, const Range& range) {
+    const toml::node* n = raw(key);
+    if (!n) return fallback;
+    const toml::value<std::int64_t>* i = n->as_integer();
+    if (!i) fail(key, *n, "expected an integer");
+    if (!range.contains(static_cast<double>(i->get())))
+      fail(key, *n, "must be " + range.describe());
+    return i->get();
+  }
+
+  bool boolean(const std::string& key, bool fallback) {
+    const toml::node* n = raw(key);
+    if (!n) return fallback;
+    const toml::value<bool>* b = n->as_boolean();
+    if (!b) fail(key, *n, "expected true or false");
+    return b->get();
+  }
+
+  std::string text(const std::string& key, const std::string& fallback) {
+    const toml::node* n = raw(key);
+    if (!n) return fallback;
+    const toml::value<std::string>* s = n->as_string();
+    if (!s) fail(key, *n, "expected a string");
+    return s->get();
+  }
+
+  /// A string that must be one of `options` (name, value).
+  template <typename E>
+  E choice(const std::string& key, E fallback,
+           const std::vector<std::pair<std::string, E>>& options) {
+    const toml::node* n = raw(key);
+    if (!n) return fallback;
+    std::string allowed;  // "\"ccw\" or \"cw\""
+    for (std::size_t i = 0; i < options.size(); ++i) {
+      if (i > 0) allowed += i + 1 == options.size() ? " or " : ", ";
+      allowed += "\"" + options[i].first + "\"";
+    }
+    const toml::value<std::string>* s = n->as_string();
+    if (!s) fail(key, *n, "expected a string, " + allowed);
+    for (const auto& [name, value] : options)
+      if (s->get() == name) return value;
+    fail(key, *n, "must be " + allowed);
+  }
+
+  /// An array of exactly 3 numbers, each in `each`, the third (z) also in `z`.
+  Vec3Array vec3(const std::string& key, const Vec3Array& fallback, const Range& each,
+                 const Range& z) {
+    const toml::node* n = raw(key);
+    if (!n) return fallback;
+    const toml::array* arr = n->as_array();
+    if (!arr || arr->size() != 3) fail(key, *n, "expected an array of 3 numbers");
+    Vec3Array v{};
+    for (std::size_t i = 0; i < 3; ++i) {
+      const toml::node& e = *arr->get(i);
+      if (!e.is_number()) fail(key, *n, "expected an array of 3 numbers");
+      v[i] = checked(key, *n, e, to_number(key, e), each, "each component must be ");
+    }
+    if (!z.contains(v[2])) fail(key, *n, "z must be " + z.describe());
+    return v;
+  }
+
+  /// A non-empty array of numbers, each in `each`.
+  std::vector<double> number_list(const std::string& key, const std::vector<double>& fallback,
+                                  const Range& each) {
+    const toml::node* n = raw(key);
+    if (!n) return fallback;
+    const toml::array* arr = n->as_array();
+    if (!arr) fail(key, *n, "expected an array of numbers");
+    if (arr->empty()) fail(key, *n, "must not be empty");
+    std::vector<double> out;
+    for (const toml::node& e : *arr) {
+      if (!e.is_number()) fail(key, *n, "expected an array of numbers");
+      out.push_back(checked(key, *n, e, to_number(key, e), each, "each element must be "));
+    }
+    return out;
+  }
+
+  /// A sub-table, or nullptr when absent.
+  const toml::table* subtable(const std::string& key) {
+    const toml::node* n = raw(key);
+    if (!n) return nullptr;
+    const toml::table* t = n->as_table();
+    if (!t) fail(key, *n, "expected a table");
+    return t;
+  }
+
+  /// "rotor.0.rpm = -5: must be in (0, 100000]", located at the value.
+  [[noreturn]] void fail(const std::string& key, const toml::node& n,
+                         const std::string& what) const {
+    reporter_.fail(&n, full(key) + " = " + show(n) + ": " + what);
+  }
+
+  /// A message about the table as a whole (no single value is at fault).
+  [[noreturn]] void fail_table(const std::string& what) const {
+    reporter_.fail(table_, what);
+  }
+
+  void finish() const {
+    for (std::size_t i = 0; i < keys_.size(); ++i)
+      if (!read_[i])
+        throw std::logic_error("case parser never reads '" + full(keys_[i]) + "'");
+  }
+
+ private:
+  double to_number(const std::string& key, const toml::node& n) const {
+    if (const toml::value<double>* d = n.as_floating_point()) return d->get();
+    if (const toml::value<std::int64_t>* i = n.as_integer()) return static_cast<double>(i->get());
+    fail(key, n, "expected a number");
+  }
+
+  /// `whole` is the key's value (shown in messages), `part` the number checked (the same node,
+  /// or one element of an array).
+  double checked(const std::string& key, const toml::node& whole, const toml::node& part,
+                 double x, const Range& range, const std::string& must) const {
+    if (!std::isfinite(x)) fail(key, whole, &whole == &part ? "must be finite" : must + "finite");
+    if (!range.contains(x)) fail(key, whole, must + range.describe());
+    return x;
+  }
+
+  const Reporter& reporter_;
+  const toml::table* table_;
+  std::string prefix_;
+  const std::vector<std::string>& keys_;
+  std::vector<bool> read_;
+};
+
+RunSettings read_run(const Reporter& rep, const toml::table* table) {
+  Section s(rep, table, "run.", CaseTable::run);
+  RunSettings r;
+  r.duration_s = s.number("duration_s", r.duration_s, left_open(0, 3600));
+  r.seed = static_cast<std::uint64_t>(
+      s.integer("seed", static_cast<std::int64_t>(r.seed), closed(0, kInf)));
+  r.threads = static_cast<int>(s.integer("threads", r.threads, closed(0, 1024)));
+  s.finish();
+  return r;
+}
+
+AirSettings read_air(const Reporter& rep, const toml::table* table) {
+  Section s(rep, table, "air.", CaseTable::air);
+  AirSettings a;
+  a.density_kg_m3 = s.number("density_kg_m3", a.density_kg_m3, left_open(0, 10));
+  a.viscosity_pa_s = s.number("viscosity_pa_s", a.viscosity_pa_s, left_open(0, 1e-3));
+  a.gravity_mps2 = s.number("gravity_mps2", a.gravity_mps2, closed(0, 100));
+  a.wind_mps = s.vec3("wind_mps", a.wind_mps, closed(-100, 100), any_finite());
+  s.finish();
+  return a;
+}
+
+AirfoilPolar read_airfoil(const Reporter& rep, const toml::table* table,
+                          const std::string& prefix) {
+  Section s(rep, table, prefix, CaseTable::airfoil);
+  AirfoilPolar p;
+  p.lift_slope_per_rad = s.number("lift_slope_per_rad", p.lift_slope_per_rad, left_open(0, 10));
+  p.zero_lift_deg = s.number("zero_lift_deg", p.zero_lift_deg, closed(-10, 10));
+  p.cl_max = s.number("cl_max", p.cl_max, left_open(0, 3));
+  p.cl_min = s.number("cl_min", p.cl_min, right_open(-3, 0));
+  p.cd0 = s.number("cd0", p.cd0, closed(0, 0.5));
+  p.cd1 = s.number("cd1", p.cd1, closed(-1, 1));
+  p.cd2 = s.number("cd2", p.cd2, closed(0, 10));
+  s.finish();
+  return p;
+}
+
+RotorSpec read_rotor(const Reporter& rep, const toml::table& table, std::size_t index,
+                     bool ground_images) {
+  const std::string n = std::to_string(index);
+  Section s(rep, &table, "rotor." + n + ".", CaseTable::rotor);
+  RotorSpec r;
+  r.name = s.text("name", "rotor" + n);
+  r.blades = static_cast<int>(s.integer("blades", r.blades, closed(1, 12)));
+  r.radius_m = s.number("radius_m", r.radius_m, left_open(0, 100));
+  r.chord_m = s.number("chord_m", r.chord_m,
+                       with_note(open(0, r.radius_m), "less than " + s.full("radius_m")));
+  r.root_cutout = s.number("root_cutout", r.root_cutout, closed(0, 0.9));
+  r.twist_deg = s.number("twist_deg", r.twist_deg, closed(-45, 45));
+  r.rpm = s.number("rpm", r.rpm, left_open(0, 1e5));
+  r.rotation = s.choice<Rotation>("rotation", r.rotation,
+                                  {{"ccw", Rotation::ccw}, {"cw", Rotation::cw}});
+  // With images the ground is a mirror plane: a hub on it would sit on its own image.
+  const Range hub_z = ground_images
+                          ? with_note(left_open(0, kInf), "the hub must be above the ground "
+                                                          "when ground.images = true")
+                          : with_note(closed(0, kInf), "the ground is at z = 0");
+  r.hub_m = s.vec3("hub_m", r.hub_m, any_finite(), hub_z);
+  r.hub_velocity_mps = s.vec3("hub_velocity_mps", r.hub_velocity_mps, any_finite(), any_finite());
+  r.azimuth0_deg = s.number("azimuth0_deg", r.azimuth0_deg, any_finite());
+  r.collective_deg = s.optional_number("collective_deg", closed(-20, 40));
+  r.trim_thrust_N = s.optional_number("trim_thrust_N", left_open(0, 1e7));
+  if (r.collective_deg && r.trim_thrust_N)
+    s.fail_table("rotor." + n + ": set only one of collective_deg and trim_thrust_N, not both");
+  if (!r.collective_deg && !r.trim_thrust_N)
+    s.fail_table("rotor." + n + ": set one of collective_deg (fixed collective) or "
+                 "trim_thrust_N (collective trimmed to that thrust)");
+  r.collective_ref = s.number("collective_ref", r.collective_ref, closed(0, 1));
+  r.stations = static_cast<int>(s.integer("stations", r.stations, closed(10, 100)));
+  r.airfoil = read_airfoil(rep, s.subtable("airfoil"), s.full("airfoil."));
+  s.finish();
+  return r;
+}
+
+WakeSettings read_wake(const Reporter& rep, const toml::table* table) {
+  Section s(rep, table, "wake.", CaseTable::wake);
+  WakeSettings w;
+  w.azimuth_step_deg = s.number("azimuth_step_deg", w.azimuth_step_deg, closed(1, 45));
+  w.turns = s.number("turns", w.turns, left_open(0, 200));
+  w.trailed = s.choice<TrailedModel>(
+      "trailed", w.trailed,
+      {{"tip_root", TrailedModel::tip_root}, {"full_sheet", TrailedModel::full_sheet}});
+  w.core_radius_chords = s.number("core_radius_chords", w.core_radius_chords, left_open(0, 5));
+  w.squire_delta = s.number("squire_delta", w.squire_delta, closed(1, 1e4));
+  w.rtol = s.number("rtol", w.rtol, closed(1e-10, 1e-1));
+  w.atol_m = s.number("atol_m", w.atol_m, closed(1e-12, 1));
+  s.finish();
+  return w;
+}
+
+GroundSettings read_ground(const Reporter& rep, const toml::table* table) {
+  Section s(rep, table, "ground.", CaseTable::ground);
+  GroundSettings g;
+  g.images = s.boolean("images", g.images);
+  g.bl_thickness_m = s.optional_number("bl_thickness_m", left_open(0, 10));
+  s.finish();
+  return g;
+}
+
+OutputSettings read_output(const Reporter& rep, const toml::table* table) {
+  Section s(rep, table, "output.", CaseTable::output);
+  OutputSettings o;
+  o.average_turns = s.number("average_turns", o.average_turns, left_open(0, 200));
+  o.grid_extent_over_R = s.number("grid_extent_over_R", o.grid_extent_over_R, left_open(0, 100));
+  o.grid_points = static_cast<int>(s.integer("grid_points", o.grid_points, closed(3, 1001)));
+  o.wake_snapshot = s.boolean("wake_snapshot", o.wake_snapshot);
+  s.finish();
+  return o;
+}
+
+GroundEffectSweep read_ground_effect(const Reporter& rep, const toml::table* table) {
+  Section s(rep, table, "ground_effect.", CaseTable::ground_effect);
+  GroundEffectSweep g;
+  g.z_over_R = s.number_list("z_over_R", g.z_over_R, closed(0.3, 20));
+  g.revolutions = s.number("revolutions", g.revolutions, left_open(0, 200));
+  s.finish();
+  return g;
+}
+
+}  // namespace
+
+Case parse_case(const std::string& toml_text, const std::vector<std::string>& overrides,
+                const std::string& source_name) {
+  toml::table doc;
+  try {
+    doc = toml::parse(toml_text, source_name);
+  } catch (const toml::parse_error& e) {
+    const toml::source_position& at = e.source().begin;
+    throw CaseError(source_name + ":" + std::to_string(at.line) + ":" +
+                    std::to_string(at.column) + ": TOML syntax error: " +
+                    std::string(e.description()));
+  }
+  apply_overrides(doc, overrides);
+
+  const Reporter rep(source_name);
+  if (const auto unknown = find_unknown_key(doc))
+    rep.fail(unknown->node, "unknown key '" + unknown->key + "'; did you mean '" +
+                                unknown->suggestion + "'?");
+
+  Case c;
+  c.source = source_name;
+  Section root(rep, &doc, "", CaseTable::root);
+  c.run = read_run(rep, root.subtable("run"));
+  c.air = read_air(rep, root.subtable("air"));
+  c.ground = read_ground(rep, root.subtable("ground"));  // first: hub height depends on images
+  if (const toml::node* rotors = root.raw("rotor")) {
+    const toml::array* arr = rotors->as_array();
+    const auto is_table = [](const toml::node& e) { return e.is_table(); };
+    if (!arr || !std::all_of(arr->begin(), arr->end(), is_table))
+      root.fail("rotor", *rotors, "expected an array of tables ([[rotor]])");
+    for (std::size_t i = 0; i < arr->size(); ++i)
+      c.rotors.push_back(read_rotor(rep, *arr->get(i)->as_table(), i, c.ground.images));
+  }
+  c.wake = read_wake(rep, root.subtable("wake"));
+  c.output = read_output(rep, root.subtable("output"));
+  if (const toml::table* sweep = root.subtable("ground_effect"))
+    c.ground_effect = read_ground_effect(rep, sweep);
+  root.finish();
+  return c;
+}
+
+Case load_case_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw CaseError("cannot read case file '" + path + "': it is a directory");
+  errno = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int err = errno;
+    throw CaseError("cannot read case file '" + path + "'" +
+                    (err != 0 ? std::string(": ") + std::strerror(err) : std::string()));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw CaseError("cannot read case file '" + path + "': read error");
+  return parse_case(text.str(), overrides, path);
+}
+
+}  // namespace dustwake

@@ -1,0 +1,98 @@
+// Valid key names per case table, and the walk that finds an unknown key with a suggestion.
+#include "case/key_schema.hpp"
+
+#include <algorithm>
+
+#include "case/nearest_name.hpp"
+
+namespace dustwake {
+namespace {
+
+/// A sub-table reachable from a table: `[name]`, or `[[name]]` when `array` is set.
+struct Child {
+  const char* key;
+  CaseTable table;
+  bool array;
+};
+
+std::vector<Child> children_of(CaseTable table) {
+  switch (table) {
+    case CaseTable::root:
+      return {{"run", CaseTable::run, false},       {"air", CaseTable::air, false},
+              {"rotor", CaseTable::rotor, true},    {"wake", CaseTable::wake, false},
+              {"ground", CaseTable::ground, false}, {"output", CaseTable::output, false},
+              {"ground_effect", CaseTable::ground_effect, false}};
+    case CaseTable::rotor:
+      return {{"airfoil", CaseTable::airfoil, false}};
+    default:
+      return {};
+  }
+}
+
+std::optional<UnknownKey> check_table(const toml::table& tbl, CaseTable kind,
+                                      const std::string& prefix) {
+  const std::vector<std::string>& keys = case_table_keys(kind);
+  for (const auto& [k, node] : tbl) {
+    const std::string name(k.str());
+    if (std::find(keys.begin(), keys.end(), name) == keys.end())
+      return UnknownKey{prefix + name, prefix + nearest_name(name, keys), &node};
+  }
+  for (const Child& child : children_of(kind)) {
+    const toml::node* node = tbl.get(child.key);
+    if (!node) continue;
+    const std::string child_prefix = prefix + child.key + ".";
+    if (const toml::table* sub = node->as_table(); sub && !child.array) {
+      if (auto unknown = check_table(*sub, child.table, child_prefix)) return unknown;
+    } else if (const toml::array* arr = node->as_array(); arr && child.array) {
+      for (std::size_t i = 0; i < arr->size(); ++i) {
+        const toml::table* element = arr->get(i)->as_table();
+        if (!element) continue;
+        const std::string element_prefix = child_prefix + std::to_string(i) + ".";
+        if (auto unknown = check_table(*element, child.table, element_prefix)) return unknown;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+const std::vector<std::string>& case_table_keys(CaseTable table) {
+  static const std::vector<std::string> root{"run",    "air",    "rotor",        "wake",
+                                             "ground", "output", "ground_effect"};
+  static const std::vector<std::string> run{"duration_s", "seed", "threads"};
+  static const std::vector<std::string> air{"density_kg_m3", "viscosity_pa_s", "gravity_mps2",
+                                            "wind_mps"};
+  static const std::vector<std::string> rotor{
+      "name",         "blades",           "radius_m",     "chord_m",        "root_cutout",
+      "twist_deg",    "rpm",              "rotation",     "hub_m",          "hub_velocity_mps",
+      "azimuth0_deg", "collective_deg",   "trim_thrust_N", "collective_ref", "stations",
+      "airfoil"};
+  static const std::vector<std::string> airfoil{"lift_slope_per_rad", "zero_lift_deg", "cl_max",
+                                                "cl_min", "cd0", "cd1", "cd2"};
+  static const std::vector<std::string> wake{"azimuth_step_deg",   "turns",        "trailed",
+                                             "core_radius_chords", "squire_delta", "rtol",
+                                             "atol_m"};
+  static const std::vector<std::string> ground{"images", "bl_thickness_m"};
+  static const std::vector<std::string> output{"average_turns", "grid_extent_over_R",
+                                               "grid_points", "wake_snapshot"};
+  static const std::vector<std::string> ground_effect{"z_over_R", "revolutions"};
+  switch (table) {
+    case CaseTable::root: return root;
+    case CaseTable::run: return run;
+    case CaseTable::air: return air;
+    case CaseTable::rotor: return rotor;
+    case CaseTable::airfoil: return airfoil;
+    case CaseTable::wake: return wake;
+    case CaseTable::ground: return ground;
+    case CaseTable::output: return output;
+    case CaseTable::ground_effect: return ground_effect;
+  }
+  return root;  // unreachable: every enumerator is handled above
+}
+
+std::optional<UnknownKey> find_unknown_key(const toml::table& root) {
+  return check_table(root, CaseTable::root, "");
+}
+
+}  // namespace dustwake

@@ -1,0 +1,47 @@
+// Lifting-line sections and rotor loads.
+//
+// Each panel of each blade is a 2-D section in the local relative wind. With the air
+// velocity at the panel's collocation point (wind plus everything the wake and the other
+// blades induce), the section's inflow angle, angle of attack, lift and drag follow from the
+// polar, and its bound circulation from Kutta-Joukowski, Gamma = L'/(rho W) = W c cl / 2.
+// Loads integrate the section forces along the span (blade-element sums).
+#pragma once
+
+#include <vector>
+
+#include "rotor/rotor_geometry.hpp"
+
+namespace dustwake::rotor {
+
+struct Section {
+  double gamma = 0.0;  ///< bound circulation, m^2/s, positive when the lift is along +z
+  double phi = 0.0;    ///< inflow angle atan(U_P/U_T), rad
+  double alpha = 0.0;  ///< angle of attack, rad
+  double speed = 0.0;  ///< relative speed in the blade-normal plane, sqrt(U_T^2 + U_P^2), m/s
+  double cl = 0.0, cd = 0.0;
+};
+
+/// The section of panel `panel` of blade `blade` at time t in air moving at `air_velocity`
+/// (m/s, inertial frame), for collective theta_0 `collective_rad`.
+Section solve_section(const RotorGeometry& g, int blade, int panel, double t,
+                      const Vec3& air_velocity, double collective_rad);
+
+struct RotorLoads {
+  double thrust_N = 0.0;         ///< along +z
+  double torque_Nm = 0.0;        ///< aerodynamic torque resisting the rotation
+  double power_W = 0.0;          ///< Omega Q
+  double induced_power_W = 0.0;  ///< from the lift tilted by the inflow, Omega sum(dL sin phi r)
+  double profile_power_W = 0.0;  ///< from the section drag, Omega sum(dD cos phi r)
+  double CT = 0.0;               ///< T / (rho pi R^2 (Omega R)^2)
+  double CP = 0.0;               ///< P / (rho pi R^2 (Omega R)^3)
+  double collective_deg = 0.0;
+};
+
+/// Loads from the sections [blade][panel]; rho is the air density, kg/m^3.
+RotorLoads rotor_loads(const RotorGeometry& g, const std::vector<std::vector<Section>>& sections,
+                       double rho, double collective_rad);
+
+/// Ideal hover induced velocity v_h = sqrt(T / (2 rho A)), m/s (momentum theory).
+double hover_induced_velocity(double thrust_N, double rho, double radius_m);
+
+}  // namespace dustwake::rotor

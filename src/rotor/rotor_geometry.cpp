@@ -1,0 +1,52 @@
+#include "rotor/rotor_geometry.hpp"
+
+#include <cmath>
+
+namespace dustwake::rotor {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+RotorGeometry::RotorGeometry(const RotorSpec& spec)
+    : spec_(spec),
+      omega_((spec.rotation == Rotation::ccw ? 1.0 : -1.0) * spec.rpm * 2.0 * kPi / 60.0) {
+  const int n = spec.stations;
+  const double r0 = spec.root_cutout * spec.radius_m, span = spec.radius_m - r0;
+  for (int j = 0; j <= n; ++j) node_r_.push_back(r0 + span * std::sin(0.5 * kPi * j / n));
+  for (int j = 0; j < n; ++j) {
+    panel_r_.push_back(0.5 * (node_r_[j] + node_r_[j + 1]));
+    panel_dr_.push_back(node_r_[j + 1] - node_r_[j]);
+  }
+}
+
+double RotorGeometry::azimuth(int blade, double t) const {
+  return spec_.azimuth0_deg * kPi / 180.0 + omega_ * t +
+         circulation_sign() * 2.0 * kPi * blade / spec_.blades;
+}
+
+Vec3 RotorGeometry::hub(double t) const {
+  return Vec3(spec_.hub_m[0], spec_.hub_m[1], spec_.hub_m[2]) +
+         t * Vec3(spec_.hub_velocity_mps[0], spec_.hub_velocity_mps[1], spec_.hub_velocity_mps[2]);
+}
+
+Vec3 RotorGeometry::point(int blade, double r, double t) const {
+  const double psi = azimuth(blade, t);
+  return hub(t) + r * Vec3(std::cos(psi), std::sin(psi), 0.0);
+}
+
+Vec3 RotorGeometry::motion_direction(int blade, double t) const {
+  const double psi = azimuth(blade, t);
+  return circulation_sign() * Vec3(-std::sin(psi), std::cos(psi), 0.0);
+}
+
+Vec3 RotorGeometry::point_velocity(int blade, double r, double t) const {
+  return Vec3(spec_.hub_velocity_mps[0], spec_.hub_velocity_mps[1], spec_.hub_velocity_mps[2]) +
+         std::abs(omega_) * r * motion_direction(blade, t);
+}
+
+double RotorGeometry::pitch(double collective_rad, double r) const {
+  return collective_rad +
+         spec_.twist_deg * kPi / 180.0 * (r / spec_.radius_m - spec_.collective_ref);
+}
+
+}  // namespace dustwake::rotor

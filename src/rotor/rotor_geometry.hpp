@@ -1,0 +1,51 @@
+// RotorGeometry: where the blades of one rotor are at time t, and their lifting-line stations.
+//
+// The blades are straight lifting lines (quarter chord) in the hub plane, normal to the
+// shaft axis +z (precone and shaft tilt zero, SPEC 8.1). Panels between stations are
+// refined toward the tip with half-cosine spacing, r_j = r_root + (R - r_root) sin(pi j/2N),
+// where the tip vortex forms and the loading changes fastest.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "dustwake/case.hpp"
+
+namespace dustwake::rotor {
+
+using Vec3 = Eigen::Vector3d;
+
+class RotorGeometry {
+ public:
+  explicit RotorGeometry(const RotorSpec& spec);
+
+  const RotorSpec& spec() const { return spec_; }
+  int blades() const { return spec_.blades; }
+  int panels() const { return static_cast<int>(panel_r_.size()); }
+  const std::vector<double>& node_r() const { return node_r_; }    ///< panel edges, m
+  const std::vector<double>& panel_r() const { return panel_r_; }  ///< panel midpoints, m
+  const std::vector<double>& panel_dr() const { return panel_dr_; }  ///< panel widths, m
+
+  /// Signed angular velocity about +z, rad/s (positive for "ccw" seen from above).
+  double omega() const { return omega_; }
+  /// +1 for ccw, -1 for cw: the sign that turns a lift-positive circulation into a vortex
+  /// vector along the blade from root to tip (Kutta-Joukowski, F = rho W x Gamma).
+  double circulation_sign() const { return omega_ > 0.0 ? 1.0 : -1.0; }
+  double azimuth(int blade, double t) const;  ///< rad, of blade `blade` at time t
+  Vec3 hub(double t) const;                   ///< hub position, m
+  Vec3 point(int blade, double r, double t) const;  ///< a point of the blade at radius r
+  /// Unit vector of the blade's motion (Omega x r direction) at time t.
+  Vec3 motion_direction(int blade, double t) const;
+  /// Velocity of the blade point at radius r: hub velocity + Omega x r, m/s.
+  Vec3 point_velocity(int blade, double r, double t) const;
+  /// Geometric pitch at radius r for collective theta_0 (rad): theta_0 + twist (r/R - ref).
+  double pitch(double collective_rad, double r) const;
+
+ private:
+  RotorSpec spec_;
+  double omega_;
+  std::vector<double> node_r_, panel_r_, panel_dr_;
+};
+
+}  // namespace dustwake::rotor

@@ -1,0 +1,366 @@
+// Simulation: composes the rotor, wake and field modules into the time step (see the header).
+#include "dustwake/simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "dustwake/velocity_field.hpp"
+#include "field/vortex_segments.hpp"
+#include "rotor/lifting_line.hpp"
+#include "sim/trim_controller.hpp"
+#include "wake/marker_integrator.hpp"
+#include "wake/rotor_wake.hpp"
+
+namespace dustwake {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+using Vec3 = Eigen::Vector3d;
+using Sections = std::vector<std::vector<rotor::Section>>;  // [blade][panel]
+
+// Lifting-line fixed point: relaxation and convergence (relative to the peak circulation).
+constexpr double kRelaxation = 0.5;
+constexpr double kCirculationTolerance = 1e-7;
+constexpr int kMaxIterations = 200;
+
+double blade_element_slope(const rotor::RotorGeometry& g, double thrust_N, double rho) {
+  // dT/dtheta_0 with momentum inflow feedback (TrimController's header gives the source).
+  const RotorSpec& s = g.spec();
+  const double area = kPi * s.radius_m * s.radius_m, tip = std::abs(g.omega()) * s.radius_m;
+  const double sigma = s.blades * s.chord_m / (kPi * s.radius_m);
+  const double a = s.airfoil.lift_slope_per_rad;
+  const double ct = std::max(std::abs(thrust_N) / (rho * area * tip * tip), 1e-5);
+  const double lambda = std::sqrt(ct / 2.0);
+  return rho * area * tip * tip * (sigma * a / 6.0) / (1.0 + sigma * a / (16.0 * lambda));
+}
+
+}  // namespace
+
+struct Simulation::Impl {
+  Case c;
+  std::vector<std::unique_ptr<rotor::RotorGeometry>> geometry;
+  std::vector<std::unique_ptr<wake::RotorWake>> wakes;
+  std::vector<double> collective;  // rad
+  std::vector<Sections> sections;
+  std::vector<rotor::RotorLoads> loads;
+  std::vector<sim::TrimController> trim;
+  wake::MarkerIntegrator integrator;
+  double t = 0.0, step_dt = 0.0, period = 0.0;
+  long step_count = 0;
+  int steps_per_revolution = 1, steps_in_revolution = 0;
+  std::vector<rotor::RotorLoads> revolution_sum, revolution_mean;
+  Vec3 wind;
+
+  explicit Impl(const Case& cs)
+      : c(cs), integrator(cs.wake.rtol, cs.wake.atol_m),
+        wind(cs.air.wind_mps[0], cs.air.wind_mps[1], cs.air.wind_mps[2]) {
+    step_dt = c.wake.azimuth_step_deg * kDeg;  // provisional: no rotor means 1 step = this
+    double smallest = 1e300;
+    for (const RotorSpec& spec : c.rotors) {
+      geometry.push_back(std::make_unique<rotor::RotorGeometry>(spec));
+      const rotor::RotorGeometry& g = *geometry.back();
+      wakes.push_back(std::make_unique<wake::RotorWake>(g, c.wake, c.air.kinematic_viscosity()));
+      sim::TrimController tc;
+      double theta = 0.0;
+      if (spec.collective_deg) {
+        theta = *spec.collective_deg * kDeg;
+      } else {
+        tc.target = TrimTarget::thrust;
+        tc.value = *spec.trim_thrust_N;
+        theta = initial_collective(g, tc.value);
+      }
+      tc.analytic_slope = blade_element_slope(g, spec.trim_thrust_N.value_or(1e4), c.air.density_kg_m3);
+      trim.push_back(tc);
+      collective.push_back(theta);
+      sections.emplace_back(spec.blades, std::vector<rotor::Section>(g.panels()));
+      smallest = std::min(smallest, c.wake.azimuth_step_deg * kDeg / std::abs(g.omega()));
+    }
+    if (!c.rotors.empty()) {
+      step_dt = smallest;
+      period = 2.0 * kPi / std::abs(geometry.front()->omega());
+      steps_per_revolution = std::max(1, int(std::lround(period / step_dt)));
+    } else {
+      step_dt = 0.01;
+      period = step_dt;
+    }
+    loads.resize(c.rotors.size());
+    revolution_sum.resize(c.rotors.size());
+    revolution_mean.resize(c.rotors.size());
+  }
+
+  // Blade-element estimate of the collective for a thrust, ideal uniform inflow
+  // (theta_0.75 = 6 C_T/(sigma a) + 3/2 sqrt(C_T/2), Leishman eq. 3.63), as a start value.
+  double initial_collective(const rotor::RotorGeometry& g, double thrust) const {
+    const RotorSpec& s = g.spec();
+    const double rho = c.air.density_kg_m3;
+    const double area = kPi * s.radius_m * s.radius_m, tip = std::abs(g.omega()) * s.radius_m;
+    const double ct = thrust / (rho * area * tip * tip);
+    const double sigma = s.blades * s.chord_m / (kPi * s.radius_m);
+    return 6.0 * ct / (sigma * s.airfoil.lift_slope_per_rad) + 1.5 * std::sqrt(ct / 2.0) +
+           s.airfoil.zero_lift_deg * kDeg;
+  }
+
+  bool images() const { return c.ground.images; }
+
+  void collect_segments(const double* y, double tau, field::VortexSegments& segs,
+                        bool include_ring0) const {
+    segs.clear();
+    const double* cursor = y;
+    for (const auto& w : wakes) {
+      w->append_segments(cursor, tau, segs, images(), include_ring0);
+      if (cursor) cursor += 3 * w->free_markers();
+    }
+  }
+
+  void evaluate(const field::VortexSegments& segs, const std::vector<double>& pts,
+                std::vector<double>& vel) const {
+    vel.assign(pts.size(), 0.0);
+    if (segs.size() == 0 || pts.empty()) return;
+    make_direct_sum_field(segs)->induced_velocity(pts.data(), pts.size() / 3, vel.data());
+  }
+
+  // Step 1: bound circulation of every blade against the wake, all rotors together.
+  void solve_lifting_lines() {
+    std::vector<double> pts;
+    for (const auto& g : geometry)
+      for (int b = 0; b < g->blades(); ++b)
+        for (int j = 0; j < g->panels(); ++j) {
+          const Vec3 p = g->point(b, g->panel_r()[j], t);
+          pts.insert(pts.end(), {p.x(), p.y(), p.z()});
+        }
+    field::VortexSegments segs;
+    std::vector<double> frozen, attached;
+    collect_segments(nullptr, t, segs, false);
+    evaluate(segs, pts, frozen);
+    for (int it = 0; it < kMaxIterations; ++it) {
+      segs.clear();
+      for (std::size_t r = 0; r < geometry.size(); ++r) {
+        std::vector<wake::BladeRelease> rel;
+        for (const auto& blade : sections[r])
+          rel.push_back(wake::release_from_sections(*geometry[r], blade, c.wake.trailed,
+                                                    c.wake.core_radius_chords * geometry[r]->spec().chord_m));
+        wakes[r]->set_release(std::move(rel));
+        wakes[r]->append_ring0(t, segs, images());
+      }
+      evaluate(segs, pts, attached);
+      double change = 0.0, peak = 1e-3;
+      std::size_t k = 0;
+      for (std::size_t r = 0; r < geometry.size(); ++r) {
+        const auto& g = *geometry[r];
+        for (int b = 0; b < g.blades(); ++b)
+          for (int j = 0; j < g.panels(); ++j, k += 3) {
+            const Vec3 air = wind + Vec3(frozen[k] + attached[k], frozen[k + 1] + attached[k + 1],
+                                         frozen[k + 2] + attached[k + 2]);
+            rotor::Section s = rotor::solve_section(g, b, j, t, air, collective[r]);
+            rotor::Section& old = sections[r][b][j];
+            const double relaxed = old.gamma + kRelaxation * (s.gamma - old.gamma);
+            change = std::max(change, std::abs(s.gamma - old.gamma));
+            peak = std::max(peak, std::abs(s.gamma));
+            s.gamma = relaxed;
+            old = s;
+          }
+      }
+      if (change < kCirculationTolerance * peak) break;
+    }
+    for (std::size_t r = 0; r < geometry.size(); ++r)
+      loads[r] = rotor::rotor_loads(*geometry[r], sections[r], c.air.density_kg_m3, collective[r]);
+  }
+
+  // Step 3: all free markers from t to t + dt.
+  void move_markers() {
+    std::size_t n = 0;
+    for (const auto& w : wakes) n += w->free_markers();
+    std::vector<double> y(3 * n);
+    double* cursor = y.data();
+    for (const auto& w : wakes) {
+      w->gather(cursor);
+      cursor += 3 * w->free_markers();
+    }
+    field::VortexSegments segs;
+    std::vector<double> pts;
+    const wake::MarkerIntegrator::Rhs rhs = [&](double tau, const double* yv, double* ydot,
+                                                std::size_t len) {
+      collect_segments(yv, tau, segs, true);
+      pts.assign(yv, yv + len);
+      std::vector<double> v;
+      evaluate(segs, pts, v);
+      for (std::size_t i = 0; i < len; i += 3) {
+        ydot[i] = v[i] + wind.x();
+        ydot[i + 1] = v[i + 1] + wind.y();
+        ydot[i + 2] = v[i + 2] + wind.z();
+      }
+    };
+    integrator.advance(y, t, t + step_dt, rhs);
+    cursor = y.data();
+    for (auto& w : wakes) {
+      w->scatter(cursor);
+      cursor += 3 * w->free_markers();
+    }
+  }
+
+  void accumulate_revolution() {
+    for (std::size_t r = 0; r < loads.size(); ++r) {
+      auto& s = revolution_sum[r];
+      const auto& l = loads[r];
+      s.thrust_N += l.thrust_N;
+      s.torque_Nm += l.torque_Nm;
+      s.power_W += l.power_W;
+      s.induced_power_W += l.induced_power_W;
+      s.profile_power_W += l.profile_power_W;
+      s.CT += l.CT;
+      s.CP += l.CP;
+      s.collective_deg += l.collective_deg;
+    }
+    if (++steps_in_revolution < steps_per_revolution) return;
+    for (std::size_t r = 0; r < loads.size(); ++r) {
+      auto m = revolution_sum[r];
+      const double n = steps_in_revolution;
+      for (double* v : {&m.thrust_N, &m.torque_Nm, &m.power_W, &m.induced_power_W,
+                        &m.profile_power_W, &m.CT, &m.CP, &m.collective_deg})
+        *v /= n;
+      revolution_mean[r] = m;
+      collective[r] = trim[r].update(collective[r], m.thrust_N, m.induced_power_W);
+      revolution_sum[r] = {};
+    }
+    steps_in_revolution = 0;
+  }
+
+  void step() {
+    if (!geometry.empty()) {
+      solve_lifting_lines();
+      for (auto& w : wakes) w->emit(t);
+      move_markers();
+      for (std::size_t r = 0; r < wakes.size(); ++r)
+        wakes[r]->drop_older_than(t + step_dt, c.wake.turns * 2.0 * kPi / std::abs(geometry[r]->omega()));
+      accumulate_revolution();
+    }
+    t += step_dt;
+    ++step_count;
+  }
+
+  RotorResult result(std::size_t r, const rotor::RotorLoads& l) const {
+    RotorResult out;
+    out.thrust_N = l.thrust_N;
+    out.torque_Nm = l.torque_Nm;
+    out.power_W = l.power_W;
+    out.induced_power_W = l.induced_power_W;
+    out.profile_power_W = l.profile_power_W;
+    out.CT = l.CT;
+    out.CP = l.CP;
+    out.collective_deg = l.collective_deg;
+    const double vh = rotor::hover_induced_velocity(l.thrust_N, c.air.density_kg_m3,
+                                                    geometry[r]->spec().radius_m);
+    out.induced_power_factor = l.thrust_N > 0.0 ? l.induced_power_W / (l.thrust_N * vh) : 0.0;
+    return out;
+  }
+};
+
+Simulation::Simulation(const Case& c) : impl_(std::make_unique<Impl>(c)) {
+  if (c.run.threads > 0) omp_set_num_threads(c.run.threads);
+}
+Simulation::~Simulation() = default;
+
+void Simulation::step() { impl_->step(); }
+double Simulation::time() const { return impl_->t; }
+double Simulation::dt() const { return impl_->step_dt; }
+long Simulation::steps() const { return impl_->step_count; }
+double Simulation::revolution_period() const { return impl_->period; }
+std::size_t Simulation::rotor_count() const { return impl_->geometry.size(); }
+
+std::vector<RotorResult> Simulation::rotor_results() const {
+  std::vector<RotorResult> out;
+  for (std::size_t r = 0; r < impl_->loads.size(); ++r) out.push_back(impl_->result(r, impl_->loads[r]));
+  return out;
+}
+
+std::vector<RotorResult> Simulation::revolution_mean() const {
+  std::vector<RotorResult> out;
+  for (std::size_t r = 0; r < impl_->loads.size(); ++r)
+    out.push_back(impl_->result(r, impl_->revolution_mean[r]));
+  return out;
+}
+
+void Simulation::set_collective_deg(std::size_t rotor, double collective_deg) {
+  impl_->collective.at(rotor) = collective_deg * kDeg;
+}
+
+void Simulation::set_trim_target(std::size_t rotor, TrimTarget target, double value) {
+  auto& tc = impl_->trim.at(rotor);
+  const double slope = tc.analytic_slope;
+  tc = sim::TrimController{};
+  tc.target = target;
+  tc.value = value;
+  tc.analytic_slope = slope;
+}
+
+bool Simulation::trim_converged(std::size_t rotor, double tolerance) const {
+  const auto& tc = impl_->trim.at(rotor);
+  return tc.target == TrimTarget::none || (tc.updates() > 0 && tc.last_error() < tolerance);
+}
+
+void Simulation::velocity(const double* points, std::size_t n, double* velocity) const {
+  field::VortexSegments segs;
+  impl_->collect_segments(nullptr, impl_->t, segs, true);
+  std::vector<double> pts(points, points + 3 * n), vel;
+  impl_->evaluate(segs, pts, vel);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) velocity[3 * i + k] = vel[3 * i + k] + impl_->wind[k];
+}
+
+std::size_t Simulation::markers() const {
+  std::size_t n = 0;
+  for (const auto& w : impl_->wakes) n += w->free_markers();
+  return n;
+}
+
+long Simulation::rhs_evaluations() const { return impl_->integrator.rhs_evaluations(); }
+
+std::vector<FilamentSnapshot> Simulation::wake_snapshot() const {
+  std::vector<FilamentSnapshot> out;
+  for (std::size_t r = 0; r < impl_->wakes.size(); ++r) {
+    for (auto& f : impl_->wakes[r]->filaments(impl_->t)) {
+      FilamentSnapshot s;
+      for (const auto& p : f.points) s.points.push_back({p.x(), p.y(), p.z()});
+      s.gamma = std::move(f.gamma);
+      s.core_radius = std::move(f.core_radius);
+      s.rotor = int(r);
+      out.push_back(std::move(s));
+    }
+  }
+  return out;
+}
+
+std::vector<double> trim_collectives_out_of_ground_effect(const Case& c, double max_revolutions) {
+  Case oge = c;
+  oge.ground.images = false;
+  Simulation sim(oge);
+  std::vector<double> out;
+  bool any = false;
+  for (const auto& r : c.rotors) any = any || r.trim_thrust_N.has_value();
+  if (any) {
+    constexpr double kTolerance = 2e-3;
+    int settled = 0;
+    while (sim.time() < max_revolutions * sim.revolution_period()) {
+      const long before = sim.steps();
+      while (sim.steps() - before < std::lround(sim.revolution_period() / sim.dt())) sim.step();
+      bool all = true;
+      for (std::size_t r = 0; r < c.rotors.size(); ++r) all = all && sim.trim_converged(r, kTolerance);
+      settled = all ? settled + 1 : 0;
+      if (settled >= 2) break;  // two revolutions in a row within tolerance
+    }
+    if (settled < 2) {
+      throw CaseError("trim: the thrust did not converge to within 0.2% in " +
+                      std::to_string(max_revolutions) + " revolutions out of ground effect");
+    }
+  }
+  for (std::size_t r = 0; r < c.rotors.size(); ++r) {
+    out.push_back(c.rotors[r].collective_deg ? *c.rotors[r].collective_deg
+                                             : sim.revolution_mean()[r].collective_deg);
+  }
+  return out;
+}
+
+}  // namespace dustwake

@@ -1,0 +1,110 @@
+#include "wake/marker_integrator.hpp"
+
+#include <arkode/arkode_erkstep.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace dustwake::wake {
+
+struct MarkerIntegrator::Impl {
+  double rtol, atol;
+  SUNContext ctx = nullptr;
+  void* mem = nullptr;
+  N_Vector y = nullptr;
+  const Rhs* rhs = nullptr;
+  std::string last_error;
+
+  static int f(realtype t, N_Vector y, N_Vector ydot, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    try {
+      (*self->rhs)(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot),
+                   static_cast<std::size_t>(N_VGetLength(y)));
+      return 0;
+    } catch (const std::exception& e) {
+      self->last_error = e.what();
+      return -1;  // unrecoverable: ARKODE stops and reports ARK_RHSFUNC_FAIL
+    }
+  }
+
+  // The library never prints: ARKODE's messages are kept for the exception text.
+  static void on_error(int, const char*, const char* function, char* msg, void* user) {
+    static_cast<Impl*>(user)->last_error = std::string(function) + ": " + msg;
+  }
+
+  void check(int flag, const char* what) {
+    if (flag < 0) {
+      throw std::runtime_error(std::string("wake marker integration: ") + what + " failed (" +
+                               ERKStepGetReturnFlagName(flag) + ")" +
+                               (last_error.empty() ? "" : ": " + last_error));
+    }
+  }
+
+  void load(const std::vector<double>& values) {
+    const auto n = static_cast<sunindextype>(values.size());
+    if (y && N_VGetLength(y) != n) {
+      N_VDestroy(y);
+      y = nullptr;
+    }
+    if (!y) y = N_VNew_Serial(n, ctx);
+    std::copy(values.begin(), values.end(), N_VGetArrayPointer(y));
+  }
+};
+
+MarkerIntegrator::MarkerIntegrator(double rtol, double atol_m) : impl_(std::make_unique<Impl>()) {
+  impl_->rtol = rtol;
+  impl_->atol = atol_m;
+  if (SUNContext_Create(nullptr, &impl_->ctx) != 0) {
+    throw std::runtime_error("wake marker integration: SUNContext_Create failed");
+  }
+}
+
+MarkerIntegrator::~MarkerIntegrator() {
+  if (impl_->mem) ERKStepFree(&impl_->mem);
+  if (impl_->y) N_VDestroy(impl_->y);
+  if (impl_->ctx) SUNContext_Free(&impl_->ctx);
+}
+
+void MarkerIntegrator::advance(std::vector<double>& y, double t0, double t1, const Rhs& rhs) {
+  Impl& m = *impl_;
+  if (y.empty()) return;  // no free markers yet: nothing moves
+  m.rhs = &rhs;
+  m.last_error.clear();
+  m.load(y);
+  if (!m.mem) {
+    m.mem = ERKStepCreate(&Impl::f, t0, m.y, m.ctx);
+    if (!m.mem) throw std::runtime_error("wake marker integration: ERKStepCreate failed");
+    m.check(ERKStepSetErrHandlerFn(m.mem, &Impl::on_error, &m), "ERKStepSetErrHandlerFn");
+    m.check(ERKStepSetUserData(m.mem, &m), "ERKStepSetUserData");
+    m.check(ERKStepSStolerances(m.mem, m.rtol, m.atol), "ERKStepSStolerances");
+    m.check(ERKStepSetTableNum(m.mem, ARKODE_BOGACKI_SHAMPINE_4_2_3), "ERKStepSetTableNum");
+    m.check(ERKStepSetMaxNumSteps(m.mem, 100000), "ERKStepSetMaxNumSteps");
+    m.check(ERKStepSetInitStep(m.mem, t1 - t0), "ERKStepSetInitStep");
+  } else {
+    // New length and new values (markers born and dropped): keep the last step size.
+    m.check(ERKStepResize(m.mem, m.y, 1.0, t0, nullptr, nullptr), "ERKStepResize");
+  }
+  m.check(ERKStepSetStopTime(m.mem, t1), "ERKStepSetStopTime");
+  realtype tret = t0;
+  m.check(ERKStepEvolve(m.mem, t1, m.y, &tret, ARK_NORMAL), "ERKStepEvolve");
+  const double* out = N_VGetArrayPointer(m.y);
+  std::copy(out, out + y.size(), y.begin());
+  m.rhs = nullptr;
+}
+
+long MarkerIntegrator::rhs_evaluations() const {
+  long n = 0;
+  if (impl_->mem) ERKStepGetNumRhsEvals(impl_->mem, &n);
+  return n;
+}
+
+long MarkerIntegrator::steps() const {
+  long n = 0;
+  if (impl_->mem) ERKStepGetNumSteps(impl_->mem, &n);
+  return n;
+}
+
+}  // namespace dustwake::wake

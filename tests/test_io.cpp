@@ -1,0 +1,510 @@
+// Tests of the output layer (src/io/): JSON, CSV, VTP, atomic file writes, progress.
+#include <doctest/doctest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "io/atomic_file.hpp"
+#include "io/csv_writer.hpp"
+#include "io/json_writer.hpp"
+#include "io/progress.hpp"
+#include "io/vtp_writer.hpp"
+
+namespace fs = std::filesystem;
+using namespace dustwake::io;
+
+namespace {
+
+/// A fresh, empty directory under the system temp directory, removed again on destruction.
+struct ScratchDir {
+  fs::path path;
+  ScratchDir() {
+    std::random_device rd;
+    path = fs::temp_directory_path() /
+           ("dustwake_test_io_" + std::to_string(rd()) + "_" + std::to_string(rd()));
+    fs::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    // permissions may have been taken away by a test; restore them so removal works
+    fs::permissions(path, fs::perms::owner_all, fs::perm_options::add, ec);
+    fs::remove_all(path, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+};
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+std::vector<std::string> entries(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  return names;
+}
+
+bool has_temp_file(const fs::path& dir) {
+  for (const auto& name : entries(dir)) {
+    if (name.find(".tmp.") != std::string::npos) return true;
+  }
+  return false;
+}
+
+/// The whitespace-separated integers of the DataArray named `name` inside element `block`
+/// (e.g. "Lines") of a .vtp document.
+std::vector<long long> vtp_ints(const std::string& doc, const std::string& block,
+                                const std::string& name) {
+  const auto b = doc.find("<" + block + ">");
+  REQUIRE(b != std::string::npos);
+  const auto e = doc.find("</" + block + ">", b);
+  REQUIRE(e != std::string::npos);
+  const auto a = doc.find("Name=\"" + name + "\"", b);
+  REQUIRE(a < e);
+  const auto start = doc.find('>', a) + 1;
+  const auto stop = doc.find("</DataArray>", start);
+  std::istringstream in(doc.substr(start, stop - start));
+  std::vector<long long> v;
+  long long x = 0;
+  while (in >> x) v.push_back(x);
+  return v;
+}
+
+std::size_t count_of(const std::string& s, const std::string& what) {
+  std::size_t n = 0;
+  for (auto p = s.find(what); p != std::string::npos; p = s.find(what, p + what.size())) ++n;
+  return n;
+}
+
+std::vector<std::string> lines_of(const std::string& s) {
+  std::vector<std::string> out;
+  std::istringstream in(s);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------- JSON
+
+TEST_CASE("json_escape: quotes, backslash, newline, control characters") {
+  CHECK(json_escape("plain text") == "plain text");
+  CHECK(json_escape("say \"hi\"") == "say \\\"hi\\\"");
+  CHECK(json_escape("C:\\dir") == "C:\\\\dir");
+  CHECK(json_escape("a\nb\tc\rd") == "a\\nb\\tc\\rd");
+  CHECK(json_escape(std::string("\x01\x1f", 2)) == "\\u0001\\u001f");
+  CHECK(json_escape(std::string("nul\0x", 5)) == "nul\\u0000x");
+  CHECK(json_escape("\b\f") == "\\b\\f");
+}
+
+TEST_CASE("json_escape: UTF-8 passes through, invalid bytes become U+FFFD") {
+  CHECK(json_escape("\xc2\xb0" "C") == "\xc2\xb0" "C");                   // degree sign
+  CHECK(json_escape("\xf0\x9f\x9a\x81") == "\xf0\x9f\x9a\x81");           // 4-byte sequence
+  CHECK(json_escape("a\xff" "b") == "a\\ufffdb");                          // never valid
+  CHECK(json_escape("\xc3") == "\\ufffd");                                  // truncated
+  CHECK(json_escape("\xed\xa0\x80") == "\\ufffd\\ufffd\\ufffd");            // surrogate
+}
+
+TEST_CASE("JsonValue: scalars") {
+  CHECK(JsonValue().dump() == "null");
+  CHECK(JsonValue(nullptr).dump() == "null");
+  CHECK(JsonValue(true).dump() == "true");
+  CHECK(JsonValue(false).dump() == "false");
+  CHECK(JsonValue(42).dump() == "42");
+  CHECK(JsonValue(-7L).dump() == "-7");
+  CHECK(JsonValue(std::numeric_limits<std::int64_t>::min()).dump() == "-9223372036854775808");
+  CHECK(JsonValue(std::numeric_limits<std::uint64_t>::max()).dump() == "18446744073709551615");
+  CHECK(JsonValue(3.0).dump() == "3.0");  // stays a float for readers that distinguish
+  CHECK(JsonValue(2.5).dump() == "2.5");
+  CHECK(JsonValue(1e300).dump().find('e') != std::string::npos);
+  CHECK(JsonValue("text").dump() == "\"text\"");
+  CHECK(JsonValue(std::string("a\"b")).dump() == "\"a\\\"b\"");
+}
+
+TEST_CASE("JsonValue: non-finite doubles are written as null") {
+  CHECK(JsonValue(std::numeric_limits<double>::quiet_NaN()).dump() == "null");
+  CHECK(JsonValue(std::numeric_limits<double>::infinity()).dump() == "null");
+  CHECK(JsonValue(-std::numeric_limits<double>::infinity()).dump() == "null");
+  JsonValue o = JsonValue::object();
+  o["x"] = std::nan("");
+  CHECK(o.dump(0) == "{\"x\":null}");
+}
+
+TEST_CASE("JsonValue: doubles round-trip exactly") {
+  const double x = 0.1 + 0.2;  // 0.30000000000000004, not 0.3
+  const std::string text = JsonValue(x).dump();
+  CHECK(std::strtod(text.c_str(), nullptr) == x);
+  for (double v : {1.0 / 3.0, -2.718281828459045, 6.02214076e23, 5e-324, 1.7976931348623157e308}) {
+    const std::string t = JsonValue(v).dump();
+    CHECK(std::strtod(t.c_str(), nullptr) == v);
+  }
+}
+
+TEST_CASE("JsonValue: nested object and array dump") {
+  JsonValue root = JsonValue::object();
+  root["name"] = "bo105";
+  root["steps"] = 3;
+  JsonValue& rotor = root["rotor"] = JsonValue::object();
+  rotor["radius_m"] = 4.91;
+  rotor["blades"] = 4;
+  root["times"] = JsonValue::array({0.0, 0.5});
+  JsonValue& runs = root["runs"] = JsonValue::array();
+  runs.push_back(JsonValue::object())["ok"] = true;
+  runs.push_back(JsonValue());
+  root["empty_obj"] = JsonValue::object();
+  root["empty_arr"] = JsonValue::array();
+
+  CHECK(root.dump(0) ==
+        "{\"name\":\"bo105\",\"steps\":3,\"rotor\":{\"radius_m\":4.91,\"blades\":4},"
+        "\"times\":[0.0,0.5],\"runs\":[{\"ok\":true},null],\"empty_obj\":{},\"empty_arr\":[]}");
+  CHECK(root.dump() ==
+        "{\n"
+        "  \"name\": \"bo105\",\n"
+        "  \"steps\": 3,\n"
+        "  \"rotor\": {\n"
+        "    \"radius_m\": 4.91,\n"
+        "    \"blades\": 4\n"
+        "  },\n"
+        "  \"times\": [0.0, 0.5],\n"
+        "  \"runs\": [\n"
+        "    {\n"
+        "      \"ok\": true\n"
+        "    },\n"
+        "    null\n"
+        "  ],\n"
+        "  \"empty_obj\": {},\n"
+        "  \"empty_arr\": []\n"
+        "}");
+}
+
+TEST_CASE("JsonValue: object keeps insertion order, assignment replaces in place") {
+  JsonValue o;  // null becomes an object on first operator[]
+  o["b"] = 1;
+  o["a"] = 2;
+  o["b"] = "changed";
+  REQUIRE(o.is_object());
+  REQUIRE(o.size() == 2);
+  CHECK(o.members()[0].first == "b");
+  CHECK(o.at("b").as_string() == "changed");
+  CHECK(o.at("a").as_int() == 2);
+  CHECK(o.contains("a"));
+  CHECK_FALSE(o.contains("z"));
+  CHECK_THROWS_AS(o.at("z"), std::out_of_range);
+  CHECK(o.dump(0) == "{\"b\":\"changed\",\"a\":2}");
+  CHECK(json_escape("k\"ey") == "k\\\"ey");
+  o["k\"ey"] = 0.25;
+  CHECK(o.dump(0).find("\"k\\\"ey\":0.25") != std::string::npos);
+}
+
+TEST_CASE("JsonValue: misuse throws logic_error") {
+  JsonValue n = 1.5;
+  CHECK_THROWS_AS(n["key"], std::logic_error);
+  CHECK_THROWS_AS(n.push_back(1), std::logic_error);
+  CHECK_THROWS_AS(n.as_string(), std::logic_error);
+  CHECK(n.as_double() == 1.5);
+  JsonValue a = JsonValue::array_from(std::vector<double>{1.0, 2.0});
+  CHECK(a.size() == 2);
+  CHECK(a.at(1).as_double() == 2.0);
+  CHECK_THROWS_AS(a.at(2), std::out_of_range);
+  CHECK_THROWS_AS(a["key"], std::logic_error);
+}
+
+// ----------------------------------------------------------------------------------- CSV
+
+TEST_CASE("CsvTable: header and rows") {
+  CsvTable t({"t_s", "thrust_N", "mass_kg"});
+  t.add_row({0.0, 21400.123456789, 1e-12});
+  t.add_row({0.5, -3.25, 100.0});
+  CHECK(t.rows() == 2);
+  CHECK(t.str() ==
+        "t_s,thrust_N,mass_kg\n"
+        "0,21400.1235,1e-12\n"
+        "0.5,-3.25,100\n");
+  // Same digits as %.9g.
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9g", 1.0 / 3.0);
+  CsvTable one({"x"});
+  one.add_row({1.0 / 3.0});
+  CHECK(one.str() == "x\n" + std::string(buf) + "\n");
+}
+
+TEST_CASE("CsvTable: wrong row length throws naming both counts") {
+  CsvTable t({"a", "b"});
+  CHECK_THROWS_AS(t.add_row({1.0, 2.0, 3.0}), std::invalid_argument);
+  try {
+    t.add_row({1.0});
+    FAIL("expected std::invalid_argument");
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    CHECK(msg.find("expected 2") != std::string::npos);
+    CHECK(msg.find("got 1") != std::string::npos);
+  }
+  CHECK(t.rows() == 0);
+  CHECK(t.str() == "a,b\n");
+  CHECK_THROWS_AS(CsvTable({}), std::invalid_argument);
+}
+
+TEST_CASE("CsvTable: special column names are quoted, non-finite values spelled out") {
+  CsvTable t({"plain", "with,comma", "say \"x\""});
+  t.add_row({std::nan(""), std::numeric_limits<double>::infinity(),
+             -std::numeric_limits<double>::infinity()});
+  CHECK(t.str() == "plain,\"with,comma\",\"say \"\"x\"\"\"\nnan,inf,-inf\n");
+}
+
+// ----------------------------------------------------------------------------------- VTP
+
+TEST_CASE("to_vtp: two polylines") {
+  PolyData pd;
+  pd.points = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0.5}, {1, 1, 0.5}};
+  pd.lines = {{0, 1, 2}, {3, 4}};
+  pd.point_data.push_back({"age_s", {0.0, 0.1, 0.2, 0.0, 0.1}});
+  pd.cell_data.push_back({"gamma_m2ps", {45.0, -45.0}});
+  const std::string doc = to_vtp(pd);
+
+  CHECK(doc.rfind("<?xml version=\"1.0\"?>", 0) == 0);
+  CHECK(doc.find("<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">") !=
+        std::string::npos);
+  CHECK(doc.find("NumberOfPoints=\"5\"") != std::string::npos);
+  CHECK(doc.find("NumberOfLines=\"2\"") != std::string::npos);
+  CHECK(doc.find("NumberOfVerts=\"0\"") != std::string::npos);
+  CHECK(doc.find("<Verts>") == std::string::npos);
+  CHECK(vtp_ints(doc, "Lines", "connectivity") == std::vector<long long>{0, 1, 2, 3, 4});
+  CHECK(vtp_ints(doc, "Lines", "offsets") == std::vector<long long>{3, 5});
+  CHECK(doc.find("Name=\"age_s\"") != std::string::npos);
+  CHECK(doc.find("Name=\"gamma_m2ps\"") != std::string::npos);
+  CHECK(doc.find("<PointData Scalars=\"age_s\">") != std::string::npos);
+  CHECK(doc.find("0.5") != std::string::npos);
+  CHECK(count_of(doc, "<DataArray") == count_of(doc, "</DataArray>"));
+  CHECK(doc.substr(doc.size() - 11) == "</VTKFile>\n");
+}
+
+TEST_CASE("to_vtp: vertex-only point cloud") {
+  PolyData pd;
+  pd.points = {{0.25, 0, 0}, {1, 2, 3}, {-1, 0, 0.125}};
+  pd.verts = {{0}, {1}, {2}};
+  pd.point_data.push_back({"diameter_m", {1e-4, 2e-4, 3e-4}});
+  pd.cell_data.push_back({"cluster", {0, 1, 2}});
+  const std::string doc = to_vtp(pd);
+  CHECK(doc.find("NumberOfPoints=\"3\"") != std::string::npos);
+  CHECK(doc.find("NumberOfVerts=\"3\"") != std::string::npos);
+  CHECK(doc.find("NumberOfLines=\"0\"") != std::string::npos);
+  CHECK(doc.find("<Lines>") == std::string::npos);
+  CHECK(vtp_ints(doc, "Verts", "connectivity") == std::vector<long long>{0, 1, 2});
+  CHECK(vtp_ints(doc, "Verts", "offsets") == std::vector<long long>{1, 2, 3});
+}
+
+TEST_CASE("to_vtp: validation") {
+  PolyData pd;
+  pd.points = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+  pd.lines = {{0, 1, 2}};
+  CHECK_NOTHROW(to_vtp(pd));
+
+  SUBCASE("point-data array of the wrong size") {
+    pd.point_data.push_back({"strength", {1.0, 2.0}});
+    try {
+      (void)to_vtp(pd);
+      FAIL("expected std::invalid_argument");
+    } catch (const std::invalid_argument& e) {
+      CHECK(std::string(e.what()).find("strength") != std::string::npos);
+    }
+  }
+  SUBCASE("cell-data array of the wrong size") {
+    pd.cell_data.push_back({"gamma", {1.0, 2.0}});
+    CHECK_THROWS_WITH_AS(to_vtp(pd), doctest::Contains("gamma"), std::invalid_argument);
+  }
+  SUBCASE("index out of range") {
+    pd.lines.push_back({2, 3});
+    CHECK_THROWS_AS(to_vtp(pd), std::invalid_argument);
+  }
+  SUBCASE("line with one point") {
+    pd.lines.push_back({1});
+    CHECK_THROWS_AS(to_vtp(pd), std::invalid_argument);
+  }
+  SUBCASE("non-finite coordinate") {
+    pd.points[1][2] = std::nan("");
+    CHECK_THROWS_AS(to_vtp(pd), std::invalid_argument);
+  }
+  SUBCASE("duplicate array name") {
+    pd.point_data.push_back({"a", {1, 2, 3}});
+    pd.point_data.push_back({"a", {1, 2, 3}});
+    CHECK_THROWS_WITH_AS(to_vtp(pd), doctest::Contains("'a'"), std::invalid_argument);
+  }
+}
+
+// ------------------------------------------------------------------------------ atomic
+
+TEST_CASE("write_file_atomically: content, no temp file left, overwrite") {
+  ScratchDir dir;
+  const fs::path target = dir.path / "summary.json";
+  write_file_atomically(target, "{\"a\": 1}\n");
+  CHECK(read_all(target) == "{\"a\": 1}\n");
+  CHECK(entries(dir.path) == std::vector<std::string>{"summary.json"});
+
+  write_file_atomically(target, "second, shorter");
+  CHECK(read_all(target) == "second, shorter");
+  CHECK(entries(dir.path) == std::vector<std::string>{"summary.json"});
+
+  const std::string binary("a\0b\r\n", 5);
+  write_file_atomically(target, binary);
+  CHECK(read_all(target) == binary);
+
+  write_file_atomically(target, "");
+  CHECK(fs::file_size(target) == 0);
+}
+
+TEST_CASE("write_file_atomically: creates parent directories") {
+  ScratchDir dir;
+  const fs::path target = dir.path / "out" / "vtp" / "wake_0001.vtp";
+  write_file_atomically(target, "x");
+  CHECK(read_all(target) == "x");
+  CHECK_FALSE(has_temp_file(target.parent_path()));
+}
+
+TEST_CASE("write_file_atomically: failures throw, name the path, leave no temp file") {
+  ScratchDir dir;
+
+  SUBCASE("parent is a regular file") {
+    write_file_atomically(dir.path / "plain", "x");
+    const fs::path target = dir.path / "plain" / "summary.json";
+    CHECK_THROWS_WITH_AS(write_file_atomically(target, "y"),
+                         doctest::Contains(target.string().c_str()), std::runtime_error);
+    CHECK(entries(dir.path) == std::vector<std::string>{"plain"});
+  }
+
+  SUBCASE("target is a non-empty directory (rename fails after the temp file was written)") {
+    const fs::path target = dir.path / "summary.json";
+    fs::create_directories(target / "inside");
+    CHECK_THROWS_AS(write_file_atomically(target, "y"), std::runtime_error);
+    CHECK_FALSE(has_temp_file(dir.path));
+    CHECK(fs::is_directory(target / "inside"));
+  }
+
+  SUBCASE("directory without write permission") {
+    const fs::path ro = dir.path / "readonly";
+    fs::create_directories(ro);
+    fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec, fs::perm_options::replace);
+    // root (e.g. in a container) ignores permission bits; then this case cannot fail
+    const bool enforced = !std::ofstream(ro / "probe").is_open();
+    if (!enforced) {
+      std::error_code ec;
+      fs::remove(ro / "probe", ec);
+      MESSAGE("permission bits not enforced for this user; read-only case skipped");
+    } else {
+      CHECK_THROWS_WITH_AS(write_file_atomically(ro / "summary.json", "y"),
+                           doctest::Contains("summary.json"), std::runtime_error);
+      fs::permissions(ro, fs::perms::owner_all, fs::perm_options::replace);
+      CHECK(entries(ro).empty());
+    }
+    fs::permissions(ro, fs::perms::owner_all, fs::perm_options::replace);
+  }
+}
+
+// ---------------------------------------------------------------------------- progress
+
+namespace {
+
+/// A hand-driven clock for Progress, so the tests need not sleep.
+struct FakeClock {
+  Progress::Clock::time_point t{};
+  void advance(double s) {
+    t += std::chrono::duration_cast<Progress::Clock::duration>(std::chrono::duration<double>(s));
+  }
+  Progress::Now fn() {
+    return [this] { return t; };
+  }
+};
+
+}  // namespace
+
+TEST_CASE("Progress: plain mode prints sparse lines with percentage and ETA") {
+  std::ostringstream os;
+  FakeClock clock;
+  Progress p(os, false, 3.0, clock.fn());
+  // 300 small steps, 0.05 s of wall time each (15 s in all): the 10 % rule dominates.
+  for (int i = 1; i <= 300; ++i) {
+    clock.advance(0.05);
+    p.update(0.01 * i);
+  }
+  p.finish();
+  const auto lines = lines_of(os.str());
+  CHECK(os.str().find('\r') == std::string::npos);
+  REQUIRE(lines.size() >= 10);
+  CHECK(lines.size() <= 12);
+  for (std::size_t i = 0; i + 1 < lines.size(); ++i) {
+    CHECK(lines[i].rfind("progress ", 0) == 0);
+    CHECK(lines[i].find('%') != std::string::npos);
+    CHECK(lines[i].find("ETA") != std::string::npos);
+  }
+  CHECK(lines.front().find("progress 10% t=0.30/3.00 s") == 0);
+  CHECK(lines.back().find("100%") != std::string::npos);
+}
+
+TEST_CASE("Progress: plain mode ETA and the 10 s rule") {
+  std::ostringstream os;
+  FakeClock clock;
+  Progress p(os, false, 3.0, clock.fn());
+  clock.advance(1.0);
+  p.update(0.03);  // 1 %, 1 s: nothing yet
+  CHECK(os.str().empty());
+  clock.advance(11.0);
+  p.update(1.2, "dust 0.4 kg");  // 10 s passed
+  CHECK(os.str() == "progress 40% t=1.20/3.00 s elapsed 12 s ETA 18 s dust 0.4 kg\n");
+  clock.advance(1.0);
+  p.update(1.5);  // 50 %: 10 % since the last line, so printed
+  CHECK(lines_of(os.str()).size() == 2);
+  clock.advance(1.0);
+  p.update(1.6);  // 3 % and 1 s since the last line: quiet
+  CHECK(lines_of(os.str()).size() == 2);
+  clock.advance(10.0);
+  p.update(1.61);  // 10 s since the last line: printed despite little progress
+  CHECK(lines_of(os.str()).size() == 3);
+}
+
+TEST_CASE("Progress: terminal mode redraws one line with carriage returns") {
+  std::ostringstream os;
+  FakeClock clock;
+  {
+    Progress p(os, true, 3.0, clock.fn());
+    clock.advance(24.0);
+    p.update(1.26);
+    const std::string first = os.str();
+    CHECK(first.rfind('\r', 0) == 0);
+    CHECK(first.find("] 42%  t=1.26/3.00 s  ETA 0:33") != std::string::npos);
+    CHECK(first.find('[') != std::string::npos);
+    CHECK(first.find('\n') == std::string::npos);
+    for (int i = 0; i < 50; ++i) {
+      clock.advance(0.5);
+      p.update(1.3 + 0.02 * i);
+    }
+    p.finish();
+    p.finish();  // idempotent
+  }
+  const std::string out = os.str();
+  CHECK(count_of(out, "\r") > 5);
+  CHECK(count_of(out, "\n") == 1);
+  CHECK(out.back() == '\n');
+  CHECK(out.find("100%") != std::string::npos);
+}
+
+TEST_CASE("Progress: an unfinished terminal line is ended on destruction") {
+  std::ostringstream os;
+  {
+    Progress p(os, true, 1.0);
+    p.update(0.5);
+  }
+  CHECK(os.str().back() == '\n');
+  CHECK_THROWS_AS(Progress(os, false, 0.0), std::invalid_argument);
+  CHECK_THROWS_AS(Progress(os, false, std::nan("")), std::invalid_argument);
+}
