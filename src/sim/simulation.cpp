@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/LU>
+
 #include "dustwake/velocity_field.hpp"
 #include "field/vortex_segments.hpp"
 #include "rotor/lifting_line.hpp"
@@ -21,10 +23,9 @@ constexpr double kDeg = kPi / 180.0;
 using Vec3 = Eigen::Vector3d;
 using Sections = std::vector<std::vector<rotor::Section>>;  // [blade][panel]
 
-// Lifting-line fixed point: relaxation and convergence (relative to the peak circulation).
-constexpr double kRelaxation = 0.5;
+// Lifting-line Newton iteration: convergence relative to the peak circulation.
 constexpr double kCirculationTolerance = 1e-7;
-constexpr int kMaxIterations = 200;
+constexpr int kMaxIterations = 30;
 
 double blade_element_slope(const rotor::RotorGeometry& g, double thrust_N, double rho) {
   // dT/dtheta_0 with momentum inflow feedback (TrimController's header gives the source).
@@ -122,49 +123,103 @@ struct Simulation::Impl {
     make_direct_sum_field(segs)->induced_velocity(pts.data(), pts.size() / 3, vel.data());
   }
 
+  void set_releases() {
+    for (std::size_t r = 0; r < geometry.size(); ++r) {
+      std::vector<wake::BladeRelease> rel;
+      const double r0 = c.wake.core_radius_chords * geometry[r]->spec().chord_m;
+      for (const auto& blade : sections[r])
+        rel.push_back(wake::release_from_sections(*geometry[r], blade, c.wake.trailed, r0));
+      wakes[r]->set_release(std::move(rel));
+    }
+  }
+
   // Step 1: bound circulation of every blade against the wake, all rotors together.
+  // Newton's method on F(Gamma) = Gamma_section(v(Gamma)) - Gamma, where the induced
+  // velocity at the collocation points is v = v_frozen + sum_q Gamma_q V_q: the frozen wake
+  // plus the near wake of each panel q at unit circulation (linear for a fixed roll-up
+  // mapping). The Jacobian is dGamma_section/dv (by central differences of the section) times
+  // V_q. A plain fixed point diverges here: the small tip panels couple strongly through the
+  // near wake. The Betz mapping depends on where the peak is, so it is re-derived and the
+  // solve repeated until it no longer changes.
   void solve_lifting_lines() {
+    struct Panel { std::size_t rotor; int blade, panel; };
+    std::vector<Panel> index;
     std::vector<double> pts;
-    for (const auto& g : geometry)
-      for (int b = 0; b < g->blades(); ++b)
-        for (int j = 0; j < g->panels(); ++j) {
-          const Vec3 p = g->point(b, g->panel_r()[j], t);
+    for (std::size_t r = 0; r < geometry.size(); ++r) {
+      const auto& g = *geometry[r];
+      for (int b = 0; b < g.blades(); ++b)
+        for (int j = 0; j < g.panels(); ++j) {
+          const Vec3 p = g.point(b, g.panel_r()[j], t);
           pts.insert(pts.end(), {p.x(), p.y(), p.z()});
+          index.push_back({r, b, j});
         }
+    }
+    const std::size_t q_count = index.size();
     field::VortexSegments segs;
-    std::vector<double> frozen, attached;
+    std::vector<double> frozen;
     collect_segments(nullptr, t, segs, false);
     evaluate(segs, pts, frozen);
-    for (int it = 0; it < kMaxIterations; ++it) {
-      segs.clear();
-      for (std::size_t r = 0; r < geometry.size(); ++r) {
-        std::vector<wake::BladeRelease> rel;
-        for (const auto& blade : sections[r])
-          rel.push_back(wake::release_from_sections(*geometry[r], blade, c.wake.trailed,
-                                                    c.wake.core_radius_chords * geometry[r]->spec().chord_m));
-        wakes[r]->set_release(std::move(rel));
-        wakes[r]->append_ring0(t, segs, images());
+    Eigen::VectorXd gamma(q_count);
+    for (std::size_t q = 0; q < q_count; ++q)
+      gamma[q] = sections[index[q].rotor][index[q].blade][index[q].panel].gamma;
+    for (int outer = 0; outer < 4; ++outer) {
+      set_releases();
+      std::vector<std::vector<double>> unit(q_count);
+      for (std::size_t q = 0; q < q_count; ++q) {
+        segs.clear();
+        wakes[index[q].rotor]->append_ring0_panel(index[q].blade, index[q].panel, 1.0, t, segs,
+                                                  images());
+        evaluate(segs, pts, unit[q]);
       }
-      evaluate(segs, pts, attached);
-      double change = 0.0, peak = 1e-3;
-      std::size_t k = 0;
-      for (std::size_t r = 0; r < geometry.size(); ++r) {
-        const auto& g = *geometry[r];
-        for (int b = 0; b < g.blades(); ++b)
-          for (int j = 0; j < g.panels(); ++j, k += 3) {
-            const Vec3 air = wind + Vec3(frozen[k] + attached[k], frozen[k + 1] + attached[k + 1],
-                                         frozen[k + 2] + attached[k + 2]);
-            rotor::Section s = rotor::solve_section(g, b, j, t, air, collective[r]);
-            rotor::Section& old = sections[r][b][j];
-            const double relaxed = old.gamma + kRelaxation * (s.gamma - old.gamma);
-            change = std::max(change, std::abs(s.gamma - old.gamma));
-            peak = std::max(peak, std::abs(s.gamma));
-            s.gamma = relaxed;
-            old = s;
+      auto air_at = [&](std::size_t i) {
+        Vec3 v = wind + Vec3(frozen[3 * i], frozen[3 * i + 1], frozen[3 * i + 2]);
+        for (std::size_t q = 0; q < q_count; ++q)
+          v += gamma[q] * Vec3(unit[q][3 * i], unit[q][3 * i + 1], unit[q][3 * i + 2]);
+        return v;
+      };
+      auto section_at = [&](std::size_t i, const Vec3& air) {
+        const Panel& p = index[i];
+        return rotor::solve_section(*geometry[p.rotor], p.blade, p.panel, t, air, collective[p.rotor]);
+      };
+      for (int it = 0; it < kMaxIterations; ++it) {
+        Eigen::VectorXd residual(q_count);
+        Eigen::MatrixXd jacobian = Eigen::MatrixXd::Identity(q_count, q_count);
+        double peak = 1e-3;
+        for (std::size_t i = 0; i < q_count; ++i) {
+          const Vec3 air = air_at(i);
+          const rotor::Section s = section_at(i, air);
+          residual[i] = s.gamma - gamma[i];
+          peak = std::max(peak, std::abs(s.gamma));
+          Vec3 grad;
+          constexpr double h = 1e-4;  // m/s
+          for (int k = 0; k < 3; ++k) {
+            Vec3 dv = Vec3::Zero();
+            dv[k] = h;
+            grad[k] = (section_at(i, air + dv).gamma - section_at(i, air - dv).gamma) / (2 * h);
           }
+          for (std::size_t q = 0; q < q_count; ++q)
+            jacobian(i, q) -= grad.dot(Vec3(unit[q][3 * i], unit[q][3 * i + 1], unit[q][3 * i + 2]));
+        }
+        if (residual.cwiseAbs().maxCoeff() < kCirculationTolerance * peak) break;
+        gamma += jacobian.partialPivLu().solve(residual);
       }
-      if (change < kCirculationTolerance * peak) break;
+      for (std::size_t i = 0; i < q_count; ++i) {
+        rotor::Section s = section_at(i, air_at(i));
+        s.gamma = gamma[i];
+        sections[index[i].rotor][index[i].blade][index[i].panel] = s;
+      }
+      // Same roll-up mapping as the one just solved with? Then done.
+      bool same = true;
+      for (std::size_t r = 0; r < geometry.size(); ++r) {
+        const auto before = wakes[r]->release();
+        for (std::size_t b = 0; b < before.size(); ++b) {
+          const auto now = wake::release_from_sections(*geometry[r], sections[r][b], c.wake.trailed, 1.0);
+          same = same && now.rolls_into == before[b].rolls_into;
+        }
+      }
+      if (same) break;
     }
+    set_releases();
     for (std::size_t r = 0; r < geometry.size(); ++r)
       loads[r] = rotor::rotor_loads(*geometry[r], sections[r], c.air.density_kg_m3, collective[r]);
   }

@@ -17,6 +17,9 @@ BladeRelease release_from_sections(const rotor::RotorGeometry& g,
     rel.node_r = node_r;
     for (const auto& s : sections) rel.gamma.push_back(s.gamma);
     rel.r0.assign(node_r.size(), tip_core_r0);
+    rel.bound_gamma = rel.gamma;
+    for (int j = 0; j <= n; ++j) rel.rolls_into.push_back(j);
+    for (int j = 0; j < n; ++j) rel.strip_source.push_back(j);
     return rel;
   }
   // Betz roll-up (Betz 1932; Leishman, Principles of Helicopter Aerodynamics, sec. 10.6):
@@ -57,6 +60,9 @@ BladeRelease release_from_sections(const rotor::RotorGeometry& g,
   rel.node_r = {r_root, r_tip};
   rel.gamma = {gmax};
   rel.r0 = {std::max(tip_core_r0, spread), tip_core_r0};
+  for (const auto& s : sections) rel.bound_gamma.push_back(s.gamma);
+  for (int j = 0; j <= n; ++j) rel.rolls_into.push_back(j > peak ? 1 : 0);
+  rel.strip_source = {peak};
   return rel;
 }
 
@@ -172,24 +178,32 @@ void RotorWake::append_segments(const double* y, double tau, field::VortexSegmen
 }
 
 void RotorWake::append_ring0(double tau, field::VortexSegments& out, bool images) const {
-  for (int b = 0; b < g_.blades(); ++b) {
-    const BladeRelease& rel = release_[b];
-    const std::size_t nj = rel.gamma.size();
-    std::vector<Vec3> blade(nj + 1);
-    for (std::size_t j = 0; j <= nj; ++j) blade[j] = blade_node(b, int(j), tau);
-    for (std::size_t j = 0; j < nj; ++j) add(out, blade[j], blade[j + 1], rel.gamma[j], shed_r0_, images);
-    if (rows_[b].empty()) continue;  // nothing shed yet: the bound vortex alone
-    const Row& newest = rows_[b].front();
-    if (newest.nodes.size() != nj + 1) continue;
-    for (std::size_t j = 0; j <= nj; ++j) {
-      const double inboard = j > 0 ? rel.gamma[j - 1] : 0.0;
-      const double outboard = j < nj ? rel.gamma[j] : 0.0;
-      add(out, blade[j], newest.nodes[j], inboard - outboard, core(rel.r0[j], newest.birth, tau),
-          images);
-    }
-    if (rows_[b].size() == 1) continue;  // open end
-    for (std::size_t j = 0; j < nj; ++j)
-      add(out, newest.nodes[j], newest.nodes[j + 1], -rel.gamma[j], shed_r0_, images);
+  for (int b = 0; b < g_.blades(); ++b)
+    for (int j = 0; j < g_.panels(); ++j)
+      append_ring0_panel(b, j, release_[b].bound_gamma[j], tau, out, images);
+}
+
+void RotorWake::append_ring0_panel(int blade, int panel, double gamma, double tau,
+                                   field::VortexSegments& out, bool images) const {
+  const BladeRelease& rel = release_[blade];
+  const auto& node_r = g_.node_r();
+  const Vec3 inner = g_.point(blade, node_r[panel], tau);
+  const Vec3 outer = g_.point(blade, node_r[panel + 1], tau);
+  add(out, inner, outer, gamma, shed_r0_, images);  // bound vortex of the panel
+  const auto& rows = rows_[blade];
+  if (rows.empty() || rows.front().nodes.size() != rel.node_r.size()) return;
+  const Row& newest = rows.front();
+  // Near-wake sheet: the panel's two edge filaments run back to the release nodes they roll
+  // into (a horseshoe whose legs end on the first free row).
+  add(out, inner, newest.nodes[rel.rolls_into[panel]], -gamma,
+      core(rel.r0[rel.rolls_into[panel]], newest.birth, tau), images);
+  add(out, outer, newest.nodes[rel.rolls_into[panel + 1]], gamma,
+      core(rel.r0[rel.rolls_into[panel + 1]], newest.birth, tau), images);
+  if (rows.size() == 1) return;  // open end: no row behind to close against
+  // Trailing edge of ring 0 at the first free row, on the strips this panel feeds.
+  for (std::size_t s = 0; s < rel.strip_source.size(); ++s) {
+    if (rel.strip_source[s] != panel) continue;
+    add(out, newest.nodes[s], newest.nodes[s + 1], -gamma, shed_r0_, images);
   }
 }
 

@@ -11,7 +11,12 @@
 // The oldest row has no closing segment: the wake ends open at its truncation age.
 //
 // Trailed models (wake.trailed):
-//  - tip_root: one strip (J = 1). Betz roll-up: the tip vortex carries all trailed vorticity
+//  - tip_root: one strip (J = 1). Between the blade and the first free row (the first
+//    azimuth step of wake age) the trailed vorticity is still the full sheet: every
+//    lifting-line node trails Gamma_{j-1} - Gamma_j, so the lifting line sees the near wake
+//    of a Weissinger-type lattice, not a concentrated vortex beside its tip panels. The sheet
+//    rolls up by the first free row (tip vortices are rolled up within about 30 deg of age;
+//    Leishman, Principles of Helicopter Aerodynamics, sec. 10.6): Betz roll-up: the tip vortex carries all trailed vorticity
 //    outboard of the circulation peak, i.e. Gamma_max, and is released at its centroid; the
 //    root vortex likewise carries -Gamma_max from the inboard part, released at that
 //    centroid. The tip core starts at wake.core_radius_chords x chord (the measured tight
@@ -32,11 +37,17 @@ namespace dustwake::wake {
 
 using Vec3 = Eigen::Vector3d;
 
-/// What one blade sheds now: release radii (J + 1), strip circulations (J), core radii (J + 1).
+/// What one blade sheds now. The emitted row: release radii (J + 1), strip circulations (J),
+/// core radii (J + 1). The near wake between the blade and that row: the bound circulation
+/// of every lifting-line panel, and for every lifting-line node the release node its
+/// trailed filament rolls up into.
 struct BladeRelease {
   std::vector<double> node_r;
   std::vector<double> gamma;
   std::vector<double> r0;
+  std::vector<double> bound_gamma;  ///< per lifting-line panel, m^2/s
+  std::vector<int> rolls_into;      ///< per lifting-line node: index into node_r
+  std::vector<int> strip_source;    ///< per emitted strip: the panel whose circulation it takes
 };
 
 /// The release of a blade with these sections (lift-positive circulations) under `model`.
@@ -77,6 +88,11 @@ class RotorWake {
                        bool include_ring0) const;
   /// Appends ring 0 alone (bound vortex, attached trailed segments, -G[0] at row 1).
   void append_ring0(double tau, field::VortexSegments& out, bool images) const;
+  /// Appends the part of ring 0 that panel `panel` of blade `blade` carries, scaled to its
+  /// circulation `gamma`: ring 0 is the sum of these over the panels (linear in Gamma for a
+  /// fixed roll-up mapping, which the lifting-line solver uses for its Jacobian).
+  void append_ring0_panel(int blade, int panel, double gamma, double tau,
+                          field::VortexSegments& out, bool images) const;
 
   /// The filaments as polylines at time t, for VTK snapshots.
   std::vector<WakeFilament> filaments(double t) const;
