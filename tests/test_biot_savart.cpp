@@ -18,7 +18,8 @@ namespace {
 Vec3 segment_velocity(const Vec3& p, const Vec3& a, const Vec3& b, double gamma, double rc) {
   double u = 0, v = 0, w = 0;
   add_segment_velocity(p.x(), p.y(), p.z(), a.x(), a.y(), a.z(), b.x(), b.y(), b.z(),
-                       gamma / (4 * kPi), std::pow(rc, 4), u, v, w);
+                       gamma / (4 * kPi), std::pow(rc, 4), 1.0 / (b - a).squaredNorm(), u, v,
+                       w);
   return {u, v, w};
 }
 }  // namespace

@@ -9,34 +9,45 @@
 namespace dustwake {
 namespace {
 
+// One point against all segments. Compiled twice, for AVX2 and for the baseline, and picked
+// at load time (GCC function multi-versioning): the same binary runs everywhere and uses
+// 4-wide vectors where the processor has them.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void sum_segments(double px, double py, double pz, const field::VortexSegments& s,
+                  double* out) {
+  const std::size_t m = s.size();
+  const double* ax = s.ax.data();
+  const double* ay = s.ay.data();
+  const double* az = s.az.data();
+  const double* bx = s.bx.data();
+  const double* by = s.by.data();
+  const double* bz = s.bz.data();
+  const double* g = s.gamma_over_4pi.data();
+  const double* rc4 = s.rc4.data();
+  const double* inv_l2 = s.inv_l2.data();
+  double u = 0.0, v = 0.0, w = 0.0;
+#pragma omp simd reduction(+ : u, v, w)
+  for (std::size_t j = 0; j < m; ++j) {
+    field::add_segment_velocity(px, py, pz, ax[j], ay[j], az[j], bx[j], by[j], bz[j], g[j],
+                                rc4[j], inv_l2[j], u, v, w);
+  }
+  out[0] = u;
+  out[1] = v;
+  out[2] = w;
+}
+
 class DirectSumField final : public VelocityField {
  public:
   explicit DirectSumField(const field::VortexSegments& s) : s_(s) {}
 
   void induced_velocity(const double* points, std::size_t n, double* velocity) const override {
-    const std::size_t m = s_.size();
-    const double* ax = s_.ax.data();
-    const double* ay = s_.ay.data();
-    const double* az = s_.az.data();
-    const double* bx = s_.bx.data();
-    const double* by = s_.by.data();
-    const double* bz = s_.bz.data();
-    const double* g = s_.gamma_over_4pi.data();
-    const double* rc4 = s_.rc4.data();
     // Points are independent and each sums its segments in a fixed order: the result does
     // not depend on the thread count.
 #pragma omp parallel for schedule(static)
     for (long long i = 0; i < static_cast<long long>(n); ++i) {
-      const double px = points[3 * i], py = points[3 * i + 1], pz = points[3 * i + 2];
-      double u = 0.0, v = 0.0, w = 0.0;
-#pragma omp simd reduction(+ : u, v, w)
-      for (std::size_t j = 0; j < m; ++j) {
-        field::add_segment_velocity(px, py, pz, ax[j], ay[j], az[j], bx[j], by[j], bz[j], g[j],
-                                    rc4[j], u, v, w);
-      }
-      velocity[3 * i] = u;
-      velocity[3 * i + 1] = v;
-      velocity[3 * i + 2] = w;
+      sum_segments(points[3 * i], points[3 * i + 1], points[3 * i + 2], s_, velocity + 3 * i);
     }
   }
 

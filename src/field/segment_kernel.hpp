@@ -21,12 +21,13 @@ namespace dustwake::field {
 constexpr double kPi = 3.14159265358979323846;
 
 /// Adds to (u, v, w) the velocity at P = (px, py, pz) induced by the segment A -> B.
-/// gamma_over_4pi = Gamma / (4 pi) in m^2/s; rc4 = r_c^4 in m^4 (r_c > 0 core radius).
+/// gamma_over_4pi = Gamma / (4 pi) in m^2/s; rc4 = r_c^4 in m^4 (r_c > 0 core radius);
+/// inv_l2 = 1 / |B - A|^2 (0 for a degenerate segment).
 /// Finite everywhere: zero on the segment and its line, smooth through the core.
 inline void add_segment_velocity(double px, double py, double pz, double ax, double ay,
                                  double az, double bx, double by, double bz,
-                                 double gamma_over_4pi, double rc4, double& u, double& v,
-                                 double& w) {
+                                 double gamma_over_4pi, double rc4, double inv_l2, double& u,
+                                 double& v, double& w) {
   const double r1x = px - ax, r1y = py - ay, r1z = pz - az;  // from A to P
   const double r2x = px - bx, r2y = py - by, r2z = pz - bz;  // from B to P
   const double lx = bx - ax, ly = by - ay, lz = bz - az;     // segment vector
@@ -34,24 +35,24 @@ inline void add_segment_velocity(double px, double py, double pz, double ax, dou
   const double cy = r1z * r2x - r1x * r2z;
   const double cz = r1x * r2y - r1y * r2x;
   const double cross2 = cx * cx + cy * cy + cz * cz;
-  const double l2 = lx * lx + ly * ly + lz * lz;
-  const double r1 = std::sqrt(r1x * r1x + r1y * r1y + r1z * r1z);
-  const double r2 = std::sqrt(r2x * r2x + r2y * r2y + r2z * r2z);
-  const double dot = r1x * r2x + r1y * r2y + r1z * r2z;
+  const double r1sq = r1x * r1x + r1y * r1y + r1z * r1z;
+  const double r2sq = r2x * r2x + r2y * r2y + r2z * r2z;
+  const double r1 = std::sqrt(r1sq), r2 = std::sqrt(r2sq);
   const double r1r2 = r1 * r2;
-  // Position of the foot of the perpendicular along A->B, as a fraction of the length.
-  const double s = (r1x * lx + r1y * ly + r1z * lz) / (l2 + 1e-300);
-  const bool foot_inside = s > 0.0 && s < 1.0;
-  // Squared distance to the segment itself; inside, from |r1 x r2| = d |L| so that d^2 and
-  // the Biot-Savart denominator come from the same rounded numbers and cancel cleanly.
-  const double d2 = foot_inside ? cross2 / (l2 + 1e-300) : std::fmin(r1 * r1, r2 * r2);
-  // |r1||r2| + r1.r2 equals |r1 x r2|^2 / (|r1||r2| - r1.r2): use the form without
-  // cancellation (the first when r1.r2 >= 0, the second when the angle is obtuse).
-  const double plus = dot >= 0.0 ? r1r2 + dot : cross2 / (r1r2 - dot + 1e-300);
-  const double core = 1.0 / std::sqrt(d2 * d2 + rc4);
-  // Inside the foot, d^2 / plus = (|r1||r2| - r1.r2) / L^2 exactly: no 0/0 on the segment.
-  const double d2_over_plus = foot_inside ? (r1r2 - dot) / (l2 + 1e-300) : d2 / (plus + 1e-300);
-  const double k = gamma_over_4pi * (r1 + r2) / (r1r2 + 1e-300) * d2_over_plus * core;
+  const double dot = r1x * r2x + r1y * r2y + r1z * r2z;
+  // The foot of the perpendicular lies inside the segment when 0 < r1.L < |L|^2.
+  const double along = r1x * lx + r1y * ly + r1z * lz;
+  const bool foot_inside = along > 0.0 && along * inv_l2 < 1.0;
+  // Squared distance d^2 to the segment itself and the ratio d^2 / (|r1||r2| + r1.r2) that
+  // the Vatistas factor multiplies the Biot-Savart denominator with. Inside the foot,
+  // d^2 = |r1 x r2|^2 / L^2 and |r1||r2| + r1.r2 = |r1 x r2|^2 / (|r1||r2| - r1.r2), so the
+  // ratio is (|r1||r2| - r1.r2) / L^2 exactly: no 0/0 on the segment. Outside, r1.r2 > 0
+  // and the direct form has no cancellation.
+  const double d2 = foot_inside ? cross2 * inv_l2 : std::fmin(r1sq, r2sq);
+  const double ratio_num = foot_inside ? (r1r2 - dot) * inv_l2 : d2;
+  const double ratio_den = foot_inside ? 1.0 : r1r2 + dot;
+  const double root = std::sqrt(d2 * d2 + rc4);
+  const double k = gamma_over_4pi * (r1 + r2) * ratio_num / (r1r2 * ratio_den * root + 1e-300);
   u += k * cx;
   v += k * cy;
   w += k * cz;

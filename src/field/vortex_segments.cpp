@@ -5,11 +5,11 @@
 namespace dustwake::field {
 
 void VortexSegments::clear() {
-  for (auto* v : {&ax, &ay, &az, &bx, &by, &bz, &gamma_over_4pi, &rc4}) v->clear();
+  for (auto* v : {&ax, &ay, &az, &bx, &by, &bz, &gamma_over_4pi, &rc4, &inv_l2}) v->clear();
 }
 
 void VortexSegments::reserve(std::size_t n) {
-  for (auto* v : {&ax, &ay, &az, &bx, &by, &bz, &gamma_over_4pi, &rc4}) v->reserve(n);
+  for (auto* v : {&ax, &ay, &az, &bx, &by, &bz, &gamma_over_4pi, &rc4, &inv_l2}) v->reserve(n);
 }
 
 void VortexSegments::add(const Vec3& a, const Vec3& b, double gamma, double rc) {
@@ -22,6 +22,8 @@ void VortexSegments::add(const Vec3& a, const Vec3& b, double gamma, double rc) 
   gamma_over_4pi.push_back(gamma / (4.0 * kPi));
   const double rc2 = rc * rc;
   rc4.push_back(rc2 * rc2);
+  const double l2 = (b - a).squaredNorm();
+  inv_l2.push_back(l2 > 0.0 ? 1.0 / l2 : 0.0);
 }
 
 void VortexSegments::add_with_image(const Vec3& a, const Vec3& b, double gamma, double rc,

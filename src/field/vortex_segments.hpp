@@ -20,6 +20,7 @@ struct VortexSegments {
   std::vector<double> ax, ay, az, bx, by, bz;
   std::vector<double> gamma_over_4pi;  ///< Gamma / (4 pi), m^2/s
   std::vector<double> rc4;             ///< core radius^4, m^4
+  std::vector<double> inv_l2;          ///< 1 / length^2, 1/m^2 (0 if degenerate)
 
   std::size_t size() const { return ax.size(); }
   void clear();

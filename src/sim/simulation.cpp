@@ -236,9 +236,13 @@ struct Simulation::Impl {
     }
     field::VortexSegments segs;
     std::vector<double> pts;
-    const wake::MarkerIntegrator::Rhs rhs = [&](double tau, const double* yv, double* ydot,
+    // The blades, bound vortices and the attached near wake are held where they are at t
+    // over the step: the markers they shed then see a flow that changes with the markers
+    // alone, not with blades sweeping past at the tip speed, which would force ARKODE into
+    // steps far shorter than the emission step for no gain in the wake geometry.
+    const wake::MarkerIntegrator::Rhs rhs = [&](double, const double* yv, double* ydot,
                                                 std::size_t len) {
-      collect_segments(yv, tau, segs, true);
+      collect_segments(yv, t, segs, true);
       pts.assign(yv, yv + len);
       std::vector<double> v;
       evaluate(segs, pts, v);
