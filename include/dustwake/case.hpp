@@ -76,14 +76,22 @@ struct RotorSpec {
 
 enum class TrailedModel { tip_root, full_sheet };
 
+/// How the wake starts at t = 0: from a prescribed hover wake (Landgrebe's tip-vortex
+/// geometry, above the ground only), or impulsively from nothing.
+enum class WakeStart { prescribed, impulsive };
+
 struct WakeSettings {
   double azimuth_step_deg = 15.0;  ///< wake.azimuth_step_deg: emission step, [1, 45]
   double turns = 21.0;             ///< wake.turns: wake age kept, rotor turns, (0, 200]
   TrailedModel trailed = TrailedModel::tip_root;  ///< wake.trailed: "tip_root" | "full_sheet"
+  /// wake.near_wake_deg: age, deg of rotation, up to which the tip_root model keeps the full
+  /// trailed sheet before rolling it up into the tip and root vortices, [0, 360].
+  double near_wake_deg = 30.0;
   double core_radius_chords = 0.1;   ///< wake.core_radius_chords: r_0 / chord, (0, 5]
   double squire_delta = 100.0;       ///< wake.squire_delta: turbulent-viscosity factor, [1, 1e4]
   double rtol = 1e-3;                ///< wake.rtol: ARKODE relative tolerance, [1e-10, 1e-1]
   double atol_m = 1e-3;              ///< wake.atol_m: ARKODE absolute tolerance, m, [1e-12, 1]
+  WakeStart start = WakeStart::prescribed;  ///< wake.start: "prescribed" | "impulsive"
 };
 
 struct GroundSettings {

@@ -357,10 +357,14 @@ WakeSettings read_wake(const Reporter& rep, const toml::table* table) {
   w.trailed = s.choice<TrailedModel>(
       "trailed", w.trailed,
       {{"tip_root", TrailedModel::tip_root}, {"full_sheet", TrailedModel::full_sheet}});
+  w.near_wake_deg = s.number("near_wake_deg", w.near_wake_deg, closed(0, 360));
   w.core_radius_chords = s.number("core_radius_chords", w.core_radius_chords, left_open(0, 5));
   w.squire_delta = s.number("squire_delta", w.squire_delta, closed(1, 1e4));
   w.rtol = s.number("rtol", w.rtol, closed(1e-10, 1e-1));
   w.atol_m = s.number("atol_m", w.atol_m, closed(1e-12, 1));
+  w.start = s.choice<WakeStart>(
+      "start", w.start,
+      {{"prescribed", WakeStart::prescribed}, {"impulsive", WakeStart::impulsive}});
   s.finish();
   return w;
 }

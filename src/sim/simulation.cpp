@@ -90,6 +90,30 @@ struct Simulation::Impl {
     loads.resize(c.rotors.size());
     revolution_sum.resize(c.rotors.size());
     revolution_mean.resize(c.rotors.size());
+    if (c.wake.start == WakeStart::prescribed) seed_prescribed_wakes();
+  }
+
+  // Sections in uniform momentum inflow v = sqrt(T/(2 rho A)) (fixed point on T), then a
+  // prescribed developed wake carrying their circulation: a start close to the periodic
+  // hover state, instead of an impulsive start whose starting vortex lingers for many turns.
+  void seed_prescribed_wakes() {
+    const double rho = c.air.density_kg_m3;
+    for (std::size_t r = 0; r < geometry.size(); ++r) {
+      const auto& g = *geometry[r];
+      double inflow = 0.0;
+      rotor::RotorLoads l;
+      for (int it = 0; it < 50; ++it) {
+        for (int b = 0; b < g.blades(); ++b)
+          for (int j = 0; j < g.panels(); ++j)
+            sections[r][b][j] = rotor::solve_section(g, b, j, 0.0, wind - Vec3(0, 0, inflow),
+                                                     collective[r]);
+        l = rotor::rotor_loads(g, sections[r], rho, collective[r]);
+        inflow = 0.5 * inflow + 0.5 * rotor::hover_induced_velocity(l.thrust_N, rho, g.spec().radius_m);
+      }
+      set_releases();
+      const double min_height = images() ? 0.02 * g.spec().radius_m : -1e300;
+      wakes[r]->seed_prescribed(std::max(l.CT, 1e-4), step_dt, min_height);
+    }
   }
 
   // Blade-element estimate of the collective for a thrust, ideal uniform inflow
@@ -128,9 +152,33 @@ struct Simulation::Impl {
       std::vector<wake::BladeRelease> rel;
       const double r0 = c.wake.core_radius_chords * geometry[r]->spec().chord_m;
       for (const auto& blade : sections[r])
-        rel.push_back(wake::release_from_sections(*geometry[r], blade, c.wake.trailed, r0));
+        rel.push_back(wake::release_from_sections(*geometry[r], blade, r0));
       wakes[r]->set_release(std::move(rel));
     }
+  }
+
+  // Velocity of the free wake (rows >= 1) at the collocation points of each rotor, with every
+  // core at least half that rotor's chord. A lifting line stands for the whole chord at one
+  // point: a vortex passing closer than about half a chord induces an upwash that varies
+  // along the chord and that the section feels only as its chordwise mean, which is bounded
+  // by about Gamma/(pi c); the thin-core peak (Gamma/(2 pi r_c sqrt 2), over 70 m/s for the
+  // Bo105 tip vortex) at the quarter-chord point would stall the section on a vortex it
+  // mostly does not feel. The blade's own near wake keeps its true cores (solved exactly).
+  std::vector<double> chord_averaged_velocity(const field::VortexSegments& segs,
+                                              const std::vector<double>& pts) const {
+    std::vector<double> out, part;
+    std::size_t offset = 0;
+    field::VortexSegments floored = segs;
+    for (const auto& g : geometry) {
+      const double half_chord4 = std::pow(0.5 * g->spec().chord_m, 4);
+      for (std::size_t k = 0; k < segs.size(); ++k) floored.rc4[k] = std::max(segs.rc4[k], half_chord4);
+      const std::size_t n = 3 * std::size_t(g->blades() * g->panels());
+      const std::vector<double> mine(pts.begin() + long(offset), pts.begin() + long(offset + n));
+      evaluate(floored, mine, part);
+      out.insert(out.end(), part.begin(), part.end());
+      offset += n;
+    }
+    return out;
   }
 
   // Step 1: bound circulation of every blade against the wake, all rotors together.
@@ -156,9 +204,8 @@ struct Simulation::Impl {
     }
     const std::size_t q_count = index.size();
     field::VortexSegments segs;
-    std::vector<double> frozen;
     collect_segments(nullptr, t, segs, false);
-    evaluate(segs, pts, frozen);
+    const std::vector<double> frozen = chord_averaged_velocity(segs, pts);
     Eigen::VectorXd gamma(q_count);
     for (std::size_t q = 0; q < q_count; ++q)
       gamma[q] = sections[index[q].rotor][index[q].blade][index[q].panel].gamma;
@@ -213,8 +260,8 @@ struct Simulation::Impl {
       for (std::size_t r = 0; r < geometry.size(); ++r) {
         const auto before = wakes[r]->release();
         for (std::size_t b = 0; b < before.size(); ++b) {
-          const auto now = wake::release_from_sections(*geometry[r], sections[r][b], c.wake.trailed, 1.0);
-          same = same && now.rolls_into == before[b].rolls_into;
+          const auto now = wake::release_from_sections(*geometry[r], sections[r][b], 1.0);
+          same = same && now.peak == before[b].peak;
         }
       }
       if (same) break;
@@ -293,7 +340,7 @@ struct Simulation::Impl {
       for (auto& w : wakes) w->emit(t);
       move_markers();
       for (std::size_t r = 0; r < wakes.size(); ++r)
-        wakes[r]->drop_older_than(t + step_dt, c.wake.turns * 2.0 * kPi / std::abs(geometry[r]->omega()));
+        wakes[r]->age(t + step_dt, c.wake.turns * 2.0 * kPi / std::abs(geometry[r]->omega()));
       accumulate_revolution();
     }
     t += step_dt;
@@ -397,29 +444,36 @@ std::vector<double> trim_collectives_out_of_ground_effect(const Case& c, double 
   oge.ground.images = false;
   Simulation sim(oge);
   std::vector<double> out;
+  for (const auto& r : c.rotors) out.push_back(r.collective_deg.value_or(0.0));
   bool any = false;
   for (const auto& r : c.rotors) any = any || r.trim_thrust_N.has_value();
-  if (any) {
-    constexpr double kTolerance = 2e-3;
-    int settled = 0;
-    while (sim.time() < max_revolutions * sim.revolution_period()) {
-      const long before = sim.steps();
-      while (sim.steps() - before < std::lround(sim.revolution_period() / sim.dt())) sim.step();
-      bool all = true;
-      for (std::size_t r = 0; r < c.rotors.size(); ++r) all = all && sim.trim_converged(r, kTolerance);
-      settled = all ? settled + 1 : 0;
-      if (settled >= 2) break;  // two revolutions in a row within tolerance
+  if (!any) return out;
+  // Converged when the mean thrust of the last three revolutions is within 0.5% of the
+  // target for every trimmed rotor; the collective returned is their mean.
+  constexpr int kWindow = 3;
+  constexpr double kTolerance = 5e-3;
+  std::vector<std::vector<RotorResult>> history;
+  const long per_rev = std::lround(sim.revolution_period() / sim.dt());
+  for (int rev = 0; rev < int(max_revolutions); ++rev) {
+    for (long k = 0; k < per_rev; ++k) sim.step();
+    history.push_back(sim.revolution_mean());
+    if (history.size() < std::size_t(kWindow) + 2) continue;  // let the start-up pass
+    bool converged = true;
+    for (std::size_t r = 0; r < c.rotors.size(); ++r) {
+      if (!c.rotors[r].trim_thrust_N) continue;
+      double thrust = 0.0, collective = 0.0;
+      for (std::size_t h = history.size() - kWindow; h < history.size(); ++h) {
+        thrust += history[h][r].thrust_N / kWindow;
+        collective += history[h][r].collective_deg / kWindow;
+      }
+      converged = converged && std::abs(thrust / *c.rotors[r].trim_thrust_N - 1.0) < kTolerance;
+      out[r] = collective;
     }
-    if (settled < 2) {
-      throw CaseError("trim: the thrust did not converge to within 0.2% in " +
-                      std::to_string(max_revolutions) + " revolutions out of ground effect");
-    }
+    if (converged) return out;
   }
-  for (std::size_t r = 0; r < c.rotors.size(); ++r) {
-    out.push_back(c.rotors[r].collective_deg ? *c.rotors[r].collective_deg
-                                             : sim.revolution_mean()[r].collective_deg);
-  }
-  return out;
+  throw CaseError("trim: the mean thrust of three revolutions did not come within 0.5% of "
+                  "rotor.N.trim_thrust_N in " + std::to_string(int(max_revolutions)) +
+                  " revolutions out of ground effect");
 }
 
 }  // namespace dustwake

@@ -24,7 +24,9 @@ double TrimController::update(double theta, double mean_thrust, double mean_indu
   prev_value_ = now;
   ++updates_;
   constexpr double kMaxStep = 3.14159265358979323846 / 180.0;  // 1 degree per revolution
-  return theta + std::clamp((value - now) / slope, -kMaxStep, kMaxStep);
+  // Half the Newton step: a free wake's revolution means scatter by a few per cent (the wake
+  // is not exactly periodic), and a full step would chase that scatter.
+  return theta + std::clamp(0.5 * (value - now) / slope, -kMaxStep, kMaxStep);
 }
 
 }  // namespace dustwake::sim

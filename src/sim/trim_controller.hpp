@@ -5,8 +5,8 @@
 // dC_T/dtheta_0 = (sigma a / 6) / (1 + sigma a / (16 lambda)), lambda = sqrt(C_T / 2)
 // (from C_T = (sigma a / 2)(theta/3 - lambda/2), Leishman, Principles of Helicopter
 // Aerodynamics, eq. 3.60); induced power scales as T^(3/2), so its slope is 3/2 P_i/T times
-// that. Later corrections are secant steps on the measured revolution means, limited to
-// 1 degree per revolution against the transients of a wake still developing.
+// that. Later corrections are secant steps on the measured revolution means, halved and
+// limited to 1 degree per revolution against the scatter and transients of a free wake.
 #pragma once
 
 #include "dustwake/simulation.hpp"

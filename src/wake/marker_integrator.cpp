@@ -80,7 +80,7 @@ void MarkerIntegrator::advance(std::vector<double>& y, double t0, double t1, con
     m.check(ERKStepSetErrHandlerFn(m.mem, &Impl::on_error, &m), "ERKStepSetErrHandlerFn");
     m.check(ERKStepSetUserData(m.mem, &m), "ERKStepSetUserData");
     m.check(ERKStepSStolerances(m.mem, m.rtol, m.atol), "ERKStepSStolerances");
-    m.check(ERKStepSetTableNum(m.mem, ARKODE_BOGACKI_SHAMPINE_4_2_3), "ERKStepSetTableNum");
+    m.check(ERKStepSetTableNum(m.mem, ARKODE_HEUN_EULER_2_1_2), "ERKStepSetTableNum");
     m.check(ERKStepSetMaxNumSteps(m.mem, 100000), "ERKStepSetMaxNumSteps");
     m.check(ERKStepSetInitStep(m.mem, t1 - t0), "ERKStepSetInitStep");
   } else {

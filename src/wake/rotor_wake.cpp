@@ -6,63 +6,45 @@
 #include "wake/vortex_core.hpp"
 
 namespace dustwake::wake {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Trailed circulation at lifting-line node j of a strip distribution: Gamma_{j-1} - Gamma_j.
+double trailed(const std::vector<double>& gamma, std::size_t j) {
+  const double inboard = j > 0 ? gamma[j - 1] : 0.0;
+  const double outboard = j < gamma.size() ? gamma[j] : 0.0;
+  return inboard - outboard;
+}
+
+}  // namespace
 
 BladeRelease release_from_sections(const rotor::RotorGeometry& g,
-                                   const std::vector<rotor::Section>& sections, TrailedModel model,
+                                   const std::vector<rotor::Section>& sections,
                                    double tip_core_r0) {
-  const int n = g.panels();
-  const auto& node_r = g.node_r();
   BladeRelease rel;
-  if (model == TrailedModel::full_sheet) {
-    rel.node_r = node_r;
-    for (const auto& s : sections) rel.gamma.push_back(s.gamma);
-    rel.r0.assign(node_r.size(), tip_core_r0);
-    rel.bound_gamma = rel.gamma;
-    for (int j = 0; j <= n; ++j) rel.rolls_into.push_back(j);
-    for (int j = 0; j < n; ++j) rel.strip_source.push_back(j);
-    return rel;
-  }
-  // Betz roll-up (Betz 1932; Leishman, Principles of Helicopter Aerodynamics, sec. 10.6):
-  // the peak splits the trailed vorticity gamma_j = Gamma_{j-1} - Gamma_j into an outboard
-  // part (the tip vortex, total Gamma_max) and an inboard part (the root vortex, -Gamma_max),
-  // each released at its centroid. The peak is taken in the sense of the total lift.
+  for (const auto& s : sections) rel.gamma.push_back(s.gamma);
+  const int n = int(rel.gamma.size());
   double total = 0.0;
-  for (const auto& s : sections) total += s.gamma;
-  const double sense = total >= 0.0 ? 1.0 : -1.0;
-  int peak = 0;
-  for (int i = 1; i < n; ++i) {
-    if (sense * sections[i].gamma > sense * sections[peak].gamma) peak = i;
-  }
-  const double gmax = sections[peak].gamma;
-  auto trailed = [&](int j) {
-    const double inboard = j > 0 ? sections[j - 1].gamma : 0.0;
-    const double outboard = j < n ? sections[j].gamma : 0.0;
-    return inboard - outboard;
-  };
-  double tip_moment = 0.0, tip_weight = 0.0, root_moment = 0.0, root_weight = 0.0;
+  for (double v : rel.gamma) total += v;
+  const double sense = total >= 0.0 ? 1.0 : -1.0;  // the peak in the sense of the lift
+  for (int i = 1; i < n; ++i)
+    if (sense * rel.gamma[i] > sense * rel.gamma[rel.peak]) rel.peak = i;
+  // Betz: centroids of the trailed vorticity outboard and inboard of the peak.
+  const auto& node_r = g.node_r();
+  double tip_m = 0.0, tip_w = 0.0, root_m = 0.0, root_w = 0.0;
   for (int j = 0; j <= n; ++j) {
-    const double w = std::abs(trailed(j));
-    if (j > peak) {
-      tip_moment += w * node_r[j];
-      tip_weight += w;
-    } else {
-      root_moment += w * node_r[j];
-      root_weight += w;
-    }
+    const double w = std::abs(trailed(rel.gamma, std::size_t(j)));
+    (j > rel.peak ? tip_m : root_m) += w * node_r[j];
+    (j > rel.peak ? tip_w : root_w) += w;
   }
-  const double r_tip = tip_weight > 0.0 ? tip_moment / tip_weight : node_r.back();
-  const double r_root = root_weight > 0.0 ? root_moment / root_weight : node_r.front();
+  rel.tip_r = tip_w > 0.0 ? tip_m / tip_w : node_r.back();
+  rel.root_r = root_w > 0.0 ? root_m / root_w : node_r.front();
   double spread = 0.0;
-  for (int j = 0; j <= peak; ++j) {
-    spread += std::abs(trailed(j)) * (node_r[j] - r_root) * (node_r[j] - r_root);
-  }
-  spread = root_weight > 0.0 ? std::sqrt(spread / root_weight) : 0.0;
-  rel.node_r = {r_root, r_tip};
-  rel.gamma = {gmax};
-  rel.r0 = {std::max(tip_core_r0, spread), tip_core_r0};
-  for (const auto& s : sections) rel.bound_gamma.push_back(s.gamma);
-  for (int j = 0; j <= n; ++j) rel.rolls_into.push_back(j > peak ? 1 : 0);
-  rel.strip_source = {peak};
+  for (int j = 0; j <= rel.peak; ++j)
+    spread += std::abs(trailed(rel.gamma, std::size_t(j))) * std::pow(node_r[j] - rel.root_r, 2);
+  rel.root_r0 = std::max(tip_core_r0, root_w > 0.0 ? std::sqrt(spread / root_w) : 0.0);
+  rel.tip_r0 = tip_core_r0;
   return rel;
 }
 
@@ -71,29 +53,97 @@ RotorWake::RotorWake(const rotor::RotorGeometry& geometry, const WakeSettings& s
     : g_(geometry),
       settings_(settings),
       nu_(nu),
-      shed_r0_(settings.core_radius_chords * geometry.spec().chord_m),
+      chord_r0_(settings.core_radius_chords * geometry.spec().chord_m),
+      rolls_up_(settings.trailed == TrailedModel::tip_root),
       rows_(static_cast<std::size_t>(geometry.blades())) {}
 
 void RotorWake::set_release(std::vector<BladeRelease> per_blade) { release_ = std::move(per_blade); }
 
-Vec3 RotorWake::blade_node(int blade, int node, double tau) const {
-  return g_.point(blade, release_[blade].node_r[node], tau);
+RotorWake::Row RotorWake::make_row(const BladeRelease& rel, const std::vector<Vec3>& nodes,
+                                   double birth) const {
+  Row row;
+  row.nodes = nodes;
+  row.gamma = rel.gamma;
+  row.r0.assign(nodes.size(), chord_r0_);
+  row.release = rel;
+  row.birth = birth;
+  return row;
+}
+
+void RotorWake::roll_up(Row& row) const {
+  if (!rolls_up_ || !row.sheet()) return;
+  const int peak = row.release.peak;
+  Vec3 tip = Vec3::Zero(), root = Vec3::Zero();
+  double tip_w = 0.0, root_w = 0.0;
+  for (std::size_t j = 0; j < row.nodes.size(); ++j) {
+    const double w = std::abs(trailed(row.gamma, j));
+    if (int(j) > peak) {
+      tip += w * row.nodes[j];
+      tip_w += w;
+    } else {
+      root += w * row.nodes[j];
+      root_w += w;
+    }
+  }
+  tip = tip_w > 0.0 ? Vec3(tip / tip_w) : row.nodes.back();
+  root = root_w > 0.0 ? Vec3(root / root_w) : row.nodes.front();
+  row.nodes = {root, tip};
+  row.gamma = {row.gamma[peak]};
+  row.r0 = {row.release.root_r0, row.release.tip_r0};
+}
+
+int RotorWake::continues_into(const Row& row, std::size_t node, const Row& older) {
+  if (row.sheet() == older.sheet()) return int(node);
+  return int(node) > row.release.peak ? 1 : 0;  // sheet -> rolled: into the tip or root
+}
+
+double RotorWake::ring_on(const Row& row, std::size_t strip, const Row& older) {
+  if (row.sheet() == older.sheet()) return row.gamma[strip];
+  return strip == 0 ? row.gamma[row.release.peak] : 0.0;  // the rolled strip carries the peak
+}
+
+void RotorWake::seed_prescribed(double ct, double dt, double min_height_m) {
+  const RotorSpec& spec = g_.spec();
+  const double radius = spec.radius_m, omega = std::abs(g_.omega());
+  const double sigma = spec.blades * spec.chord_m / (kPi * radius);
+  const double k1 = -0.25 * (ct / sigma + 0.001 * spec.twist_deg);  // axial rate to 1st passage
+  const double k2 = -(1.0 + 0.01 * spec.twist_deg) * std::sqrt(ct);  // axial rate after it
+  const double a = 0.78, lambda = 0.145 + 27.0 * ct;                // radial contraction
+  const double passage = 2.0 * kPi / spec.blades;
+  const int rows = int(settings_.turns * 2.0 * kPi / (omega * dt));
+  for (int k = 1; k <= rows; ++k) {
+    const double birth = -k * dt, age_rad = omega * k * dt;
+    const double z = age_rad <= passage ? k1 * age_rad : k1 * passage + k2 * (age_rad - passage);
+    const double contraction = a + (1.0 - a) * std::exp(-lambda * age_rad);
+    const Vec3 hub = g_.hub(birth) + Vec3(0.0, 0.0, z * radius);
+    if (hub.z() < min_height_m) break;
+    for (int b = 0; b < g_.blades(); ++b) {
+      const double psi = g_.azimuth(b, birth);
+      std::vector<Vec3> nodes;
+      for (double r : g_.node_r())
+        nodes.push_back(hub + contraction * r * Vec3(std::cos(psi), std::sin(psi), 0.0));
+      Row row = make_row(release_[b], nodes, birth);
+      if (age_rad > settings_.near_wake_deg * kPi / 180.0) roll_up(row);
+      rows_[b].push_back(std::move(row));
+    }
+  }
 }
 
 void RotorWake::emit(double t) {
   for (int b = 0; b < g_.blades(); ++b) {
-    Row row;
-    const BladeRelease& rel = release_[b];
-    for (std::size_t j = 0; j < rel.node_r.size(); ++j) row.nodes.push_back(blade_node(b, int(j), t));
-    row.gamma = rel.gamma;
-    row.r0 = rel.r0;
-    row.birth = t;
+    std::vector<Vec3> nodes;
+    for (double r : g_.node_r()) nodes.push_back(g_.point(b, r, t));
+    Row row = make_row(release_[b], nodes, t);
+    if (settings_.near_wake_deg <= 0.0) roll_up(row);
     rows_[b].push_front(std::move(row));
   }
 }
 
-void RotorWake::drop_older_than(double t, double max_age_s) {
+void RotorWake::age(double t, double max_age_s) {
+  const double near_wake_s = settings_.near_wake_deg * kPi / 180.0 / std::abs(g_.omega());
   for (auto& rows : rows_) {
+    for (auto& row : rows)
+      if (t - row.birth > near_wake_s * (1.0 + 1e-9)) roll_up(row);
     while (!rows.empty() && t - rows.back().birth > max_age_s) rows.pop_back();
   }
 }
@@ -140,38 +190,33 @@ void RotorWake::append_segments(const double* y, double tau, field::VortexSegmen
                                 bool images, bool include_ring0) const {
   if (include_ring0) append_ring0(tau, out, images);
   const double* cursor = y;
-  for (std::size_t b = 0; b < rows_.size(); ++b) {
-    const auto& rows = rows_[b];
+  std::vector<std::vector<Vec3>> pos;
+  for (const auto& rows : rows_) {
     // Positions of this blade's free rows, from y if given.
-    std::vector<std::vector<Vec3>> pos(rows.size());
+    pos.assign(rows.size(), {});
     for (std::size_t k = 0; k < rows.size(); ++k) {
-      if (cursor) {
-        for (std::size_t j = 0; j < rows[k].nodes.size(); ++j, cursor += 3)
-          pos[k].emplace_back(cursor[0], cursor[1], cursor[2]);
-      } else {
+      if (!cursor) {
         pos[k] = rows[k].nodes;
+        continue;
       }
+      for (std::size_t j = 0; j < rows[k].nodes.size(); ++j, cursor += 3)
+        pos[k].emplace_back(cursor[0], cursor[1], cursor[2]);
     }
-    for (std::size_t k = 0; k < rows.size(); ++k) {
+    for (std::size_t k = 0; k + 1 < rows.size(); ++k) {  // the oldest row: open end
       const Row& row = rows[k];
-      const std::size_t nj = row.gamma.size();
-      // Shed segment at this row: G[k] - G[k-1]; for the newest row G[k-1] is ring 0's.
-      for (std::size_t j = 0; j < nj; ++j) {
-        double ahead = 0.0;
-        if (k > 0) ahead = rows[k - 1].gamma[j];
-        if (k + 1 == rows.size()) continue;  // open end: no closing segment
-        add(out, pos[k][j], pos[k][j + 1], row.gamma[j] - ahead, core(shed_r0_, row.birth, tau),
+      const Row& older = rows[k + 1];
+      // Shed segments at this row: its own ring minus the ring ahead of it.
+      for (std::size_t s = 0; s < row.gamma.size(); ++s) {
+        const double ahead = k > 0 ? ring_on(rows[k - 1], s, row) : 0.0;
+        add(out, pos[k][s], pos[k][s + 1], row.gamma[s] - ahead, core(chord_r0_, row.birth, tau),
             images);
       }
-      if (k + 1 == rows.size()) break;
-      // Trailed segments from this row to the next older one.
-      const Row& older = rows[k + 1];
-      for (std::size_t j = 0; j <= nj; ++j) {
-        const double inboard = j > 0 ? row.gamma[j - 1] : 0.0;
-        const double outboard = j < nj ? row.gamma[j] : 0.0;
-        const double birth = 0.5 * (row.birth + older.birth);
-        add(out, pos[k][j], pos[k + 1][j], inboard - outboard, core(row.r0[j], birth, tau),
-            images);
+      // Trailed segments to the next older row.
+      const double birth = 0.5 * (row.birth + older.birth);
+      for (std::size_t j = 0; j < row.nodes.size(); ++j) {
+        const int into = continues_into(row, j, older);
+        const double r0 = row.sheet() == older.sheet() ? row.r0[j] : older.r0[into];
+        add(out, pos[k][j], pos[k + 1][into], trailed(row.gamma, j), core(r0, birth, tau), images);
       }
     }
   }
@@ -180,7 +225,7 @@ void RotorWake::append_segments(const double* y, double tau, field::VortexSegmen
 void RotorWake::append_ring0(double tau, field::VortexSegments& out, bool images) const {
   for (int b = 0; b < g_.blades(); ++b)
     for (int j = 0; j < g_.panels(); ++j)
-      append_ring0_panel(b, j, release_[b].bound_gamma[j], tau, out, images);
+      append_ring0_panel(b, j, release_[b].gamma[j], tau, out, images);
 }
 
 void RotorWake::append_ring0_panel(int blade, int panel, double gamma, double tau,
@@ -189,45 +234,57 @@ void RotorWake::append_ring0_panel(int blade, int panel, double gamma, double ta
   const auto& node_r = g_.node_r();
   const Vec3 inner = g_.point(blade, node_r[panel], tau);
   const Vec3 outer = g_.point(blade, node_r[panel + 1], tau);
-  add(out, inner, outer, gamma, shed_r0_, images);  // bound vortex of the panel
+  add(out, inner, outer, gamma, chord_r0_, images);  // bound vortex of the panel
   const auto& rows = rows_[blade];
-  if (rows.empty() || rows.front().nodes.size() != rel.node_r.size()) return;
+  if (rows.empty()) return;  // nothing shed yet: the bound vortex alone
   const Row& newest = rows.front();
-  // Near-wake sheet: the panel's two edge filaments run back to the release nodes they roll
-  // into (a horseshoe whose legs end on the first free row).
-  add(out, inner, newest.nodes[rel.rolls_into[panel]], -gamma,
-      core(rel.r0[rel.rolls_into[panel]], newest.birth, tau), images);
-  add(out, outer, newest.nodes[rel.rolls_into[panel + 1]], gamma,
-      core(rel.r0[rel.rolls_into[panel + 1]], newest.birth, tau), images);
+  // The blade is a sheet row; its filaments continue into the newest row's nodes.
+  auto into = [&](int node) {
+    return newest.sheet() ? node : (node > rel.peak ? 1 : 0);
+  };
+  const int i0 = into(panel), i1 = into(panel + 1);
+  add(out, inner, newest.nodes[i0], -gamma, core(newest.r0[i0], newest.birth, tau), images);
+  add(out, outer, newest.nodes[i1], gamma, core(newest.r0[i1], newest.birth, tau), images);
   if (rows.size() == 1) return;  // open end: no row behind to close against
-  // Trailing edge of ring 0 at the first free row, on the strips this panel feeds.
-  for (std::size_t s = 0; s < rel.strip_source.size(); ++s) {
-    if (rel.strip_source[s] != panel) continue;
-    add(out, newest.nodes[s], newest.nodes[s + 1], -gamma, shed_r0_, images);
+  // Trailing edge of the panel's ring at the newest row.
+  if (newest.sheet()) {
+    add(out, newest.nodes[panel], newest.nodes[panel + 1], -gamma, chord_r0_, images);
+  } else if (panel == rel.peak) {
+    add(out, newest.nodes[0], newest.nodes[1], -gamma, chord_r0_, images);
   }
 }
 
 std::vector<WakeFilament> RotorWake::filaments(double t) const {
+  // One polyline per filament while consecutive rows are of one kind; the roll-up
+  // transition segments are short polylines of their own.
   std::vector<WakeFilament> out;
-  for (std::size_t b = 0; b < rows_.size(); ++b) {
-    const auto& rows = rows_[b];
-    if (rows.empty()) continue;
-    const std::size_t lines = rows.front().nodes.size();
-    for (std::size_t j = 0; j < lines; ++j) {
-      WakeFilament f;
-      for (const auto& row : rows) {
-        if (row.nodes.size() != lines) break;
-        f.points.push_back(row.nodes[j]);
+  for (const auto& rows : rows_) {
+    std::vector<WakeFilament> open;
+    for (std::size_t k = 0; k + 1 < rows.size(); ++k) {
+      const Row& row = rows[k];
+      const Row& older = rows[k + 1];
+      const bool same = row.sheet() == older.sheet();
+      if (!same || open.size() != row.nodes.size()) {
+        for (auto& f : open)
+          if (f.points.size() > 1) out.push_back(std::move(f));
+        open.assign(row.nodes.size(), {});
       }
-      for (std::size_t k = 0; k + 1 < f.points.size(); ++k) {
-        const auto& row = rows[k];
-        const double inboard = j > 0 ? row.gamma[j - 1] : 0.0;
-        const double outboard = j < row.gamma.size() ? row.gamma[j] : 0.0;
-        f.gamma.push_back(g_.circulation_sign() * (inboard - outboard));
-        f.core_radius.push_back(core(row.r0[j], 0.5 * (row.birth + rows[k + 1].birth), t));
+      const double birth = 0.5 * (row.birth + older.birth);
+      for (std::size_t j = 0; j < row.nodes.size(); ++j) {
+        const int into = continues_into(row, j, older);
+        WakeFilament& f = open[j];
+        if (f.points.empty()) f.points.push_back(row.nodes[j]);
+        f.points.push_back(older.nodes[into]);
+        f.gamma.push_back(g_.circulation_sign() * trailed(row.gamma, j));
+        f.core_radius.push_back(core(same ? row.r0[j] : older.r0[into], birth, t));
       }
-      out.push_back(std::move(f));
+      if (!same) {
+        for (auto& f : open) out.push_back(std::move(f));
+        open.clear();
+      }
     }
+    for (auto& f : open)
+      if (f.points.size() > 1) out.push_back(std::move(f));
   }
   return out;
 }

@@ -1,28 +1,25 @@
 // RotorWake: the vortex lattice that the blades of one rotor shed (SPEC 1).
 //
-// Each blade trails J + 1 filaments from release nodes along its span. Markers are emitted
-// in rows, one row per emission step, and move freely afterwards; row 0 is the blade itself.
-// The lattice cell between rows k and k+1 and filaments j and j+1 is a vortex ring whose
-// circulation G[k][j] is the bound circulation of that strip when row k left the blade,
-// frozen from then on (Kelvin). Superposing the rings gives the physical segments:
+// Markers are emitted in rows, one row per emission step, and move freely afterwards; row 0
+// is the blade itself (its lifting-line nodes). The cell between rows k and k+1 on strip j is
+// a vortex ring whose circulation G[k][j] is the bound circulation of that strip when row k
+// left the blade, frozen from then on (Kelvin). Superposing the rings gives the segments:
 //   bound vortex (row 0)        G[0][j]
 //   shed segment at row k >= 1  G[k][j] - G[k-1][j]     (change of bound circulation)
-//   trailed segment, line j     G[k][j-1] - G[k][j]      (spanwise change; G[.][-1] = G[.][J] = 0)
+//   trailed segment, line j     G[k][j-1] - G[k][j]      (spanwise change; zero outside)
 // The oldest row has no closing segment: the wake ends open at its truncation age.
 //
-// Trailed models (wake.trailed):
-//  - tip_root: one strip (J = 1). Between the blade and the first free row (the first
-//    azimuth step of wake age) the trailed vorticity is still the full sheet: every
-//    lifting-line node trails Gamma_{j-1} - Gamma_j, so the lifting line sees the near wake
-//    of a Weissinger-type lattice, not a concentrated vortex beside its tip panels. The sheet
-//    rolls up by the first free row (tip vortices are rolled up within about 30 deg of age;
-//    Leishman, Principles of Helicopter Aerodynamics, sec. 10.6): Betz roll-up: the tip vortex carries all trailed vorticity
-//    outboard of the circulation peak, i.e. Gamma_max, and is released at its centroid; the
-//    root vortex likewise carries -Gamma_max from the inboard part, released at that
-//    centroid. The tip core starts at wake.core_radius_chords x chord (the measured tight
-//    roll-up); the root vortex, which does not roll up tightly, starts with the radial spread
-//    (second moment) of the inboard trailed vorticity as its core.
-//  - full_sheet: one strip per lifting-line panel (J = panels), filaments at every node.
+// Rows are "sheet" rows (a filament from every lifting-line node) or "rolled" rows (a root
+// and a tip filament). wake.trailed = full_sheet keeps every row a sheet row. tip_root keeps
+// the sheet for wake.near_wake_deg of age and then rolls each row up (Betz roll-up; Betz
+// 1932, Leishman, Principles of Helicopter Aerodynamics, sec. 10.6): the tip vortex gathers
+// the trailed vorticity outboard of the circulation peak, Gamma_max in all, at its centroid;
+// the root vortex gathers the inboard part, -Gamma_max, at its centroid. Between the last
+// sheet row and the first rolled row each sheet filament runs to the vortex it rolls into.
+// Tip vortices are observed rolled up within about 30 deg of age (Leishman, sec. 10.6),
+// hence the default. The tip core starts at wake.core_radius_chords x chord; the root vortex,
+// which does not roll up tightly, starts with the radial spread (second moment) of the
+// inboard trailed vorticity as its core.
 #pragma once
 
 #include <deque>
@@ -37,22 +34,17 @@ namespace dustwake::wake {
 
 using Vec3 = Eigen::Vector3d;
 
-/// What one blade sheds now. The emitted row: release radii (J + 1), strip circulations (J),
-/// core radii (J + 1). The near wake between the blade and that row: the bound circulation
-/// of every lifting-line panel, and for every lifting-line node the release node its
-/// trailed filament rolls up into.
+/// What one blade sheds now, from its bound circulation.
 struct BladeRelease {
-  std::vector<double> node_r;
-  std::vector<double> gamma;
-  std::vector<double> r0;
-  std::vector<double> bound_gamma;  ///< per lifting-line panel, m^2/s
-  std::vector<int> rolls_into;      ///< per lifting-line node: index into node_r
-  std::vector<int> strip_source;    ///< per emitted strip: the panel whose circulation it takes
+  std::vector<double> gamma;  ///< per lifting-line panel, m^2/s (lift-positive)
+  int peak = 0;               ///< panel of the circulation peak (in the sense of the lift)
+  double root_r = 0.0, tip_r = 0.0;    ///< Betz release radii, m
+  double root_r0 = 0.0, tip_r0 = 0.0;  ///< initial core radii of the rolled vortices, m
 };
 
-/// The release of a blade with these sections (lift-positive circulations) under `model`.
+/// The release of a blade with these sections; tip_core_r0 is the chord-based core, m.
 BladeRelease release_from_sections(const rotor::RotorGeometry& g,
-                                   const std::vector<rotor::Section>& sections, TrailedModel model,
+                                   const std::vector<rotor::Section>& sections,
                                    double tip_core_r0);
 
 /// One filament of the wake as a polyline, for snapshots.
@@ -70,13 +62,20 @@ class RotorWake {
   void set_release(std::vector<BladeRelease> per_blade);
   const std::vector<BladeRelease>& release() const { return release_; }
 
-  /// Emits a free row at each blade's release nodes at time t, carrying the current release.
+  /// Fills the wake with rows as a developed hover wake would have them at t = 0: markers
+  /// emitted every dt before, on Landgrebe's prescribed tip-vortex geometry for thrust
+  /// coefficient ct (Landgrebe 1972; Leishman, Principles of Helicopter Aerodynamics,
+  /// sec. 10.6), all filaments descending and contracting with the tip vortex, carrying the
+  /// current release. Stops at wake.turns of age or where a marker would come below
+  /// min_height_m (the ground).
+  void seed_prescribed(double ct, double dt, double min_height_m);
+  /// Emits a free row at each blade's lifting-line nodes at time t, carrying the release.
   void emit(double t);
-  /// Drops the rows older than max_age_s at time t.
-  void drop_older_than(double t, double max_age_s);
+  /// Rolls up the sheet rows older than the near-wake age and drops the rows older than
+  /// max_age_s, at time t.
+  void age(double t, double max_age_s);
 
   std::size_t free_markers() const;  ///< markers in the ODE state (rows >= 1)
-  std::size_t rows() const { return rows_.empty() ? 0 : rows_.front().size(); }
   void gather(double* y) const;       ///< copies free marker positions into y (3 per marker)
   void scatter(const double* y);      ///< copies them back
 
@@ -86,7 +85,7 @@ class RotorWake {
   /// only G[1]: the part of the wake that does not depend on the circulation being solved.
   void append_segments(const double* y, double tau, field::VortexSegments& out, bool images,
                        bool include_ring0) const;
-  /// Appends ring 0 alone (bound vortex, attached trailed segments, -G[0] at row 1).
+  /// Appends ring 0 alone (bound vortex, attached trailed segments, its edge at row 1).
   void append_ring0(double tau, field::VortexSegments& out, bool images) const;
   /// Appends the part of ring 0 that panel `panel` of blade `blade` carries, scaled to its
   /// circulation `gamma`: ring 0 is the sum of these over the panels (linear in Gamma for a
@@ -99,19 +98,27 @@ class RotorWake {
 
  private:
   struct Row {
-    std::vector<Vec3> nodes;    // J + 1 marker positions
-    std::vector<double> gamma;  // J ring circulations of the cells behind this row
-    std::vector<double> r0;     // J + 1 initial core radii of the filaments from this row
+    std::vector<Vec3> nodes;    // sheet: panels + 1; rolled: {root, tip}
+    std::vector<double> gamma;  // ring circulations of the cells behind this row, per strip
+    std::vector<double> r0;     // initial core radius of the filament from each node
+    BladeRelease release;       // what the blade shed with this row (for the roll-up)
     double birth = 0.0;         // emission time, s
+    bool sheet() const { return nodes.size() > 2 || gamma.size() > 1; }
   };
+  Row make_row(const BladeRelease& rel, const std::vector<Vec3>& nodes, double birth) const;
+  void roll_up(Row& row) const;
+  // Node of `older` that filament `node` of `row` continues into.
+  static int continues_into(const Row& row, std::size_t node, const Row& older);
+  // Circulation that ring `row` puts on strip `strip` of the next older row `older`.
+  static double ring_on(const Row& row, std::size_t strip, const Row& older);
   double core(double r0, double birth, double tau) const;
   void add(field::VortexSegments& out, const Vec3& a, const Vec3& b, double gamma, double rc,
            bool images) const;
-  Vec3 blade_node(int blade, int node, double tau) const;
 
   const rotor::RotorGeometry& g_;
   WakeSettings settings_;
-  double nu_, shed_r0_;
+  double nu_, chord_r0_;
+  bool rolls_up_;
   std::vector<BladeRelease> release_;
   std::vector<std::deque<Row>> rows_;  // per blade; front = newest (row 1)
 };

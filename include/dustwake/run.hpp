@@ -1,0 +1,120 @@
+// dustwake::run_case: one complete run of a case, as the `dustwake run` command does it.
+//
+//  1. Trim: rotors with trim_thrust_N are trimmed out of ground effect
+//     (trim_collectives_out_of_ground_effect); the collective is then held for the rest of
+//     the run, as in the paper (trimmed OGE, collective held IGE).
+//  2. Main run: the case with the held collectives for run.duration_s, with a history row
+//     per step; during the last output.average_turns rotor turns the groundwash on a ground
+//     grid at the boundary-layer edge and radial-velocity profiles around rotor 0 are
+//     averaged.
+//  3. Ground-effect sweep (only with [ground_effect]): thrust in ground effect at constant
+//     collective and at constant induced power, relative to out of ground effect, against
+//     Cheeseman & Bennett.
+// Everything works without rotors too (nothing is then trimmed, averaged or swept).
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dustwake/case.hpp"
+#include "dustwake/simulation.hpp"
+
+namespace dustwake {
+
+/// Hooks into a running run_case(); every member may be left empty.
+struct RunObserver {
+  /// Called after every step of every simulation: `sim_time` is the simulated time done so
+  /// far over all phases that report progress (main run, then sweep runs), `duration` the
+  /// total planned. The trim phase runs before the first call and does not report.
+  std::function<void(double sim_time, double duration)> on_progress;
+  /// Polled before every step; returning true stops the run cleanly (e.g. Ctrl-C). What has
+  /// finished is kept and RunResult::interrupted is set. Not polled inside the trim.
+  std::function<bool()> should_stop;
+  /// Called when a phase starts, with a short description ("trim", "main run", ...).
+  std::function<void(const std::string& phase)> on_phase;
+};
+
+/// A table of numbers: column names and rows of the same length.
+struct NumberTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+};
+
+/// One point of the ground grid (at z = the boundary-layer edge), time-averaged.
+struct GroundwashPoint {
+  double x_m = 0.0, y_m = 0.0;
+  double r_over_R = 0.0;      ///< distance from rotor 0's hub axis / R
+  double mean_u_mps = 0.0;    ///< time mean of the x velocity
+  double mean_v_mps = 0.0;    ///< time mean of the y velocity
+  double mean_vector_mps = 0.0;  ///< |(mean u, mean v)|
+  double mean_speed_mps = 0.0;   ///< time mean of sqrt(u^2 + v^2)
+};
+
+/// Azimuth- and time-averaged radial velocity at one radial station (the paper's Fig. 7).
+struct RadialProfile {
+  double r_over_R = 0.0;
+  std::vector<double> z_over_R;     ///< heights above the ground / R
+  std::vector<double> vr_over_vh;   ///< mean V_r / v_h of rotor 0 (nan when T <= 0)
+  double z_over_R_of_max = 0.0;     ///< height of the largest |V_r|
+};
+
+struct GroundwashResult {
+  std::vector<GroundwashPoint> grid;  ///< grid_points^2 points, x fastest
+  std::vector<RadialProfile> profiles;
+  double bl_thickness_m = 0.0;
+  double averaged_turns = 0.0;        ///< rotor turns actually averaged (samples x dt / period)
+  std::size_t samples = 0;            ///< steps averaged
+  double v_h_mps = 0.0;               ///< normalisation of the profiles
+  double max_mean_speed_mps = 0.0;    ///< max over the grid of mean_vector_mps
+  double r_of_max_over_R = 0.0;       ///< r/R of that point
+  double under_hub_max_mps = 0.0;     ///< max of mean_vector_mps over r/R <= 0.2 (nan if none)
+};
+
+/// One hub height of the ground-effect sweep (thrusts of rotor 0, last revolution means).
+struct GroundEffectPoint {
+  double z_over_R = 0.0;
+  double thrust_constant_power_N = 0.0;
+  double thrust_constant_collective_N = 0.0;
+  double thrust_ratio_constant_power = 0.0;       ///< T_cp / T_oge
+  double thrust_ratio_constant_collective = 0.0;  ///< T_cc / T_oge
+  double cheeseman_bennett = 0.0;                 ///< 1 / (1 - (R / 4z)^2), paper Eq. 1
+  double relative_difference_constant_power = 0.0;  ///< (ratio_cp - CB) / CB
+  /// Whether the constant-power run's last revolution was within 1 % of P_OGE; when not,
+  /// ground_effect.revolutions was too short for the trim and T_cp is not at that power.
+  bool power_trim_converged = false;
+};
+
+struct GroundEffectResult {
+  double oge_thrust_N = 0.0;
+  double oge_induced_power_W = 0.0;
+  std::vector<GroundEffectPoint> points;  ///< the heights that finished, in case order
+};
+
+struct RunResult {
+  std::vector<RotorResult> rotors;          ///< last revolution means of the main run
+  std::vector<double> trim_collective_deg;  ///< per rotor, from the trim (or as given)
+  NumberTable history;                      ///< one row per main-run step
+  GroundwashResult groundwash;
+  std::optional<GroundEffectResult> ground_effect;  ///< when the case has [ground_effect]
+  std::size_t markers = 0;                  ///< free wake markers at the end of the main run
+  double sim_time_s = 0.0;                  ///< main run
+  double wall_time_s = 0.0;                 ///< whole run_case, trim and sweep included
+  long steps = 0;                           ///< main run
+  long rhs_evaluations = 0;                 ///< main run
+  bool interrupted = false;
+  std::vector<FilamentSnapshot> wake;       ///< main run's wake at its end
+};
+
+/// Runs the case as described at the top of this file. Throws CaseError when the case
+/// cannot be run (a trim that does not converge, a sweep height that puts a hub below the
+/// ground), std::runtime_error for numerical failures.
+RunResult run_case(const Case& c, const RunObserver& observer = {});
+
+/// Cheeseman & Bennett's ratio of thrust in to out of ground effect at constant power,
+/// 1 / (1 - (R / 4z)^2), for hub height z / R = z_over_R.
+double cheeseman_bennett_ratio(double z_over_R);
+
+}  // namespace dustwake

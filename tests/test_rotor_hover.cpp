@@ -1,0 +1,48 @@
+// The Bo105 hovering out of ground effect: the free-vortex-wake rotor against blade-element
+// momentum theory (tests/reference/bemt.hpp), trim to the weight, and the induced power factor.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+
+#include "dustwake/case.hpp"
+#include "dustwake/simulation.hpp"
+#include "reference/bemt.hpp"
+
+namespace {
+
+constexpr double kWeight = 2300.0 * 9.81;  // N (SPEC 8.1)
+
+// The default case, out of ground effect, with a wake long enough for hover loads.
+dustwake::Case hover_case() {
+  return dustwake::parse_case(dustwake::default_case_text(),
+                              {"ground.images=false", "wake.turns=6"}, "hover test");
+}
+
+}  // namespace
+
+TEST_CASE("Bo105 hover OGE: trim to the weight, against BEMT, induced power factor") {
+  const dustwake::Case base = hover_case();
+  const double collective = dustwake::trim_collectives_out_of_ground_effect(base, 16.0).at(0);
+
+  // Hold the trimmed collective and average two more revolutions.
+  dustwake::Case held = base;
+  held.rotors[0].trim_thrust_N.reset();
+  held.rotors[0].collective_deg = collective;
+  dustwake::Simulation sim(held);
+  const long per_rev = std::lround(sim.revolution_period() / sim.dt());
+  for (long k = 0; k < 6 * per_rev; ++k) sim.step();
+  const dustwake::RotorResult fw = sim.revolution_mean().at(0);
+  const auto bemt = dustwake::reference::bemt_hover(base.rotors[0], base.air, collective);
+  MESSAGE("trimmed collective " << collective << " deg; free wake T = " << fw.thrust_N
+                                << " N, P = " << fw.power_W << " W, CT = " << fw.CT
+                                << ", kappa = " << fw.induced_power_factor);
+  MESSAGE("BEMT at that collective: T = " << bemt.thrust_N << " N, P = " << bemt.power_W << " W");
+
+  CHECK(fw.CT == doctest::Approx(0.0051).epsilon(0.01));
+  CHECK(fw.thrust_N == doctest::Approx(bemt.thrust_N).epsilon(0.10));
+  CHECK(fw.power_W == doctest::Approx(bemt.power_W).epsilon(0.10));
+  CHECK(fw.induced_power_factor >= 1.0);
+  CHECK(fw.induced_power_factor <= 1.3);
+  CHECK(std::abs(fw.thrust_N - kWeight) < 0.01 * kWeight);
+}
