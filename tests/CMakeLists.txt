@@ -9,3 +9,17 @@ target_compile_options(dustwake_tests PRIVATE ${DUSTWAKE_WARNINGS})
 target_compile_definitions(dustwake_tests PRIVATE DUSTWAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(dustwake_tests PRIVATE dustwake doctest::doctest OpenMP::OpenMP_CXX)
 doctest_discover_tests(dustwake_tests)
+
+# Installs this build into a temporary prefix and builds and runs a consumer project against
+# it (find_package(dustwake CONFIG REQUIRED), dustwake::dustwake): tests/install/.
+add_test(NAME install_and_consume
+  COMMAND ${CMAKE_COMMAND}
+          -DDUSTWAKE_BUILD_DIR=${PROJECT_BINARY_DIR}
+          -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
+          -DEXPECTED_VERSION=${PROJECT_VERSION}
+          -DCONFIG=$<CONFIG>
+          -DGENERATOR=${CMAKE_GENERATOR}
+          -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
+set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600 LABELS install)

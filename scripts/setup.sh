@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Sets up a Debian 12 machine to build dustwake and builds it (Release) in build/.
+#
+# Run as root (or with sudo) on a fresh machine; apt is used only when a package is missing,
+# so a rerun on a set-up machine goes straight to the (incremental) build. Idempotent.
+set -euo pipefail
+
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+# Everything the build needs. OpenMP (libgomp) comes with g++ in build-essential.
+packages=(build-essential cmake libeigen3-dev libsundials-dev libboost-dev doctest-dev
+          libtomlplusplus-dev)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg -s "$p" 2>/dev/null | grep -q '^Status: install ok installed$'; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]} > 0)); then
+  echo "setup: installing ${missing[*]}"
+  if [[ ${EUID} -ne 0 ]]; then
+    echo "setup: packages missing (${missing[*]}); run as root: sudo bash scripts/setup.sh" >&2
+    exit 1
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update </dev/null
+  for p in "${missing[@]}"; do
+    if ! apt-cache policy "$p" | grep -q 'Candidate: [^(]'; then
+      echo "setup: no installable package '$p' in the apt sources (Debian 12 expected)" >&2
+      exit 1
+    fi
+  done
+  apt-get install -y --no-install-recommends "${missing[@]}" </dev/null
+else
+  echo "setup: all build dependencies already installed"
+fi
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j"$(nproc)"

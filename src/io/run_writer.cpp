@@ -1,0 +1,164 @@
+// write_run(): turns a RunResult into the files of the output directory (see the header).
+#include "io/run_writer.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <stdexcept>
+#include <vector>
+
+#include "dustwake/version.hpp"
+#include "io/atomic_file.hpp"
+#include "io/csv_writer.hpp"
+#include "io/vtp_writer.hpp"
+
+namespace dustwake::io {
+namespace {
+
+// Profiles from this station outward show the developed wall jet whose height is reported.
+constexpr double kWallJetFrom = 1.5;
+
+JsonValue rotor_json(const RotorSpec& spec, const RotorResult& r, double trim_collective_deg) {
+  JsonValue j = JsonValue::object();
+  j["name"] = spec.name;
+  j["thrust_N"] = r.thrust_N;
+  j["CT"] = r.CT;
+  j["power_W"] = r.power_W;
+  j["induced_power_W"] = r.induced_power_W;
+  j["profile_power_W"] = r.profile_power_W;
+  j["collective_deg"] = r.collective_deg;
+  j["induced_power_factor"] = r.induced_power_factor;
+  j["trim_collective_deg"] = trim_collective_deg;
+  return j;
+}
+
+JsonValue groundwash_json(const GroundwashResult& g) {
+  JsonValue j = JsonValue::object();
+  j["max_mean_speed_mps"] = g.max_mean_speed_mps;
+  j["r_of_max_over_R"] = g.r_of_max_over_R;
+  j["under_hub_max_mps"] = g.under_hub_max_mps;
+  j["bl_thickness_m"] = g.bl_thickness_m;
+  j["averaged_turns"] = g.averaged_turns;
+  return j;
+}
+
+JsonValue ground_effect_json(const GroundEffectResult& ge) {
+  JsonValue a = JsonValue::array();
+  for (const GroundEffectPoint& p : ge.points) {
+    JsonValue& j = a.push_back(JsonValue::object());
+    j["z_over_R"] = p.z_over_R;
+    j["thrust_ratio_constant_power"] = p.thrust_ratio_constant_power;
+    j["thrust_ratio_constant_collective"] = p.thrust_ratio_constant_collective;
+    j["cheeseman_bennett"] = p.cheeseman_bennett;
+    j["relative_difference_constant_power"] = p.relative_difference_constant_power;
+  }
+  return a;
+}
+
+std::string history_csv(const NumberTable& t) {
+  CsvTable csv(t.columns);
+  for (const auto& row : t.rows) csv.add_row(row);
+  return csv.str();
+}
+
+std::string groundwash_csv(const GroundwashResult& g) {
+  CsvTable csv({"x_m", "y_m", "r_over_R", "mean_u_mps", "mean_v_mps", "mean_vector_mps",
+                "mean_speed_mps"});
+  for (const GroundwashPoint& p : g.grid)
+    csv.add_row({p.x_m, p.y_m, p.r_over_R, p.mean_u_mps, p.mean_v_mps, p.mean_vector_mps,
+                 p.mean_speed_mps});
+  return csv.str();
+}
+
+// Each wake segment is its own two-point line cell: gamma and the core radius vary along a
+// filament (every segment keeps the circulation it was shed with), and VTK cell data holds one
+// value per cell. The filament and rotor indices let ParaView select whole filaments again.
+PolyData wake_polydata(const std::vector<FilamentSnapshot>& wake) {
+  PolyData pd;
+  DataArray gamma{"gamma", {}}, core{"core_radius", {}}, filament{"filament", {}},
+      rotor{"rotor", {}};
+  for (std::size_t f = 0; f < wake.size(); ++f) {
+    const FilamentSnapshot& s = wake[f];
+    const std::size_t segments = std::min(s.gamma.size(), s.core_radius.size());
+    if (s.points.size() < 2 || segments == 0) continue;
+    const auto first = static_cast<std::int64_t>(pd.points.size());
+    pd.points.insert(pd.points.end(), s.points.begin(), s.points.end());
+    for (std::size_t k = 0; k < segments && k + 1 < s.points.size(); ++k) {
+      const std::int64_t a = first + static_cast<std::int64_t>(k);
+      pd.lines.push_back({a, a + 1});
+      gamma.values.push_back(s.gamma[k]);
+      core.values.push_back(s.core_radius[k]);
+      filament.values.push_back(double(f));
+      rotor.values.push_back(double(s.rotor));
+    }
+  }
+  pd.cell_data = {std::move(gamma), std::move(core), std::move(filament), std::move(rotor)};
+  return pd;
+}
+
+}  // namespace
+
+JsonValue run_summary(const Case& c, const RunResult& result) {
+  JsonValue s = JsonValue::object();
+  JsonValue& rotors = s["rotors"] = JsonValue::array();
+  for (std::size_t r = 0; r < result.rotors.size() && r < c.rotors.size(); ++r) {
+    const double trim = r < result.trim_collective_deg.size() ? result.trim_collective_deg[r]
+                                                              : result.rotors[r].collective_deg;
+    rotors.push_back(rotor_json(c.rotors[r], result.rotors[r], trim));
+  }
+  s["groundwash"] = groundwash_json(result.groundwash);
+  JsonValue& profiles = s["radial_profiles"] = JsonValue::array();
+  for (const RadialProfile& p : result.groundwash.profiles) {
+    if (p.r_over_R < kWallJetFrom) continue;
+    JsonValue& j = profiles.push_back(JsonValue::object());
+    j["r_over_R"] = p.r_over_R;
+    j["z_over_R_of_max"] = p.z_over_R_of_max;
+  }
+  s["markers"] = result.markers;
+  s["sim_time_s"] = result.sim_time_s;
+  s["wall_time_s"] = result.wall_time_s;
+  s["steps"] = result.steps;
+  s["rhs_evaluations"] = result.rhs_evaluations;
+  s["interrupted"] = result.interrupted;
+  s["case"] = c.source;
+  s["version"] = DUSTWAKE_VERSION_STRING;
+  if (result.ground_effect) s["ground_effect"] = ground_effect_json(*result.ground_effect);
+  return s;
+}
+
+std::string radial_velocity_csv(const RunResult& result) {
+  const auto& profiles = result.groundwash.profiles;
+  std::vector<std::string> columns{"z_over_R"};
+  for (const RadialProfile& p : profiles) {
+    char name[48];
+    std::snprintf(name, sizeof name, "Vr_over_vh_r%.2f", p.r_over_R);
+    columns.push_back(name);
+  }
+  CsvTable csv(columns);
+  const std::size_t heights = profiles.empty() ? 0 : profiles.front().z_over_R.size();
+  for (std::size_t h = 0; h < heights; ++h) {
+    std::vector<double> row{profiles.front().z_over_R[h]};
+    for (const RadialProfile& p : profiles) row.push_back(p.vr_over_vh[h]);
+    csv.add_row(row);
+  }
+  return csv.str();
+}
+
+void write_run(const std::filesystem::path& dir, const Case& c, const RunResult& result) {
+  // summary.json after the tables it describes: a complete summary means complete tables.
+  write_file_atomically(dir / "history.csv", history_csv(result.history));
+  write_file_atomically(dir / "groundwash.csv", groundwash_csv(result.groundwash));
+  write_file_atomically(dir / "radial_velocity.csv", radial_velocity_csv(result));
+  write_file_atomically(dir / "summary.json", run_summary(c, result).dump() + "\n");
+  if (c.output.wake_snapshot) {
+    std::string vtp;
+    try {
+      vtp = to_vtp(wake_polydata(result.wake));
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error((dir / "wake.vtp").string() + ": " + e.what());
+    }
+    write_file_atomically(dir / "wake.vtp", vtp);
+  }
+}
+
+}  // namespace dustwake::io

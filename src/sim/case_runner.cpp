@@ -1,0 +1,352 @@
+// run_case(): trim, main run with groundwash averaging, optional ground-effect sweep (see
+// include/dustwake/run.hpp for the sequence and the meaning of every result).
+#include "dustwake/run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace dustwake {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Radial-velocity stations and heights of the paper's Fig. 7.
+constexpr double kStations[] = {0.5, 1.0, 1.25, 1.5, 1.75, 2.0};  // r/R
+constexpr int kHeights = 60;                                       // z/R from 0.01 to 1.5
+constexpr double kLowestZ = 0.01, kHighestZ = 1.5;
+constexpr int kAzimuths = 16;
+constexpr double kUnderHub = 0.2;  // r/R of the "under the hub" region
+
+// Steps are counted rather than times compared: the first step whose end reaches `end`, with
+// a millionth of a step of slack so that an end that is a whole number of steps does not get
+// an extra step from rounding.
+long steps_to(const Simulation& sim, double end) {
+  return std::max(0L, static_cast<long>(std::ceil(end / sim.dt() - 1e-6)));
+}
+
+// v_h = sqrt(T / (2 rho pi R^2)), the ideal hover induced velocity; nan for T <= 0.
+double hover_velocity(double thrust_N, double rho, double radius_m) {
+  return thrust_N > 0.0 ? std::sqrt(thrust_N / (2.0 * rho * kPi * radius_m * radius_m)) : kNaN;
+}
+
+// The observer seen through the phases: progress is cumulative over all reporting phases so
+// that one progress bar covers the whole run.
+class Tracker {
+ public:
+  Tracker(const RunObserver& o, double total) : o_(o), total_(total) {}
+  bool stop() const { return o_.should_stop && o_.should_stop(); }
+  void phase(const std::string& name) const {
+    if (o_.on_phase) o_.on_phase(name);
+  }
+  void report(double phase_time) const {
+    if (o_.on_progress) o_.on_progress(std::min(done_ + phase_time, total_), total_);
+  }
+  void end_phase(double planned) { done_ += planned; }
+
+ private:
+  const RunObserver& o_;
+  double total_;
+  double done_ = 0.0;
+};
+
+// The case with every rotor's collective held at the trimmed value.
+Case held_case(const Case& c, const std::vector<double>& collective_deg) {
+  Case h = c;
+  for (std::size_t r = 0; r < h.rotors.size(); ++r) {
+    h.rotors[r].collective_deg = collective_deg[r];
+    h.rotors[r].trim_thrust_N.reset();
+  }
+  h.ground_effect.reset();
+  return h;
+}
+
+// The case with rotor 0's hub at z_over_R x R; the other hubs move with it so that a
+// multi-rotor layout keeps its shape.
+Case at_height(const Case& c, double z_over_R) {
+  Case h = c;
+  const double dz = z_over_R * c.rotors.front().radius_m - c.rotors.front().hub_m[2];
+  for (RotorSpec& r : h.rotors) r.hub_m[2] += dz;
+  return h;
+}
+
+void check_sweep(const Case& c) {
+  if (!c.ground_effect) return;
+  if (c.rotors.empty()) throw CaseError("[ground_effect] needs at least one [[rotor]]");
+  if (!c.ground.images) return;  // without images the hub height does not matter
+  for (double z : c.ground_effect->z_over_R) {
+    const Case h = at_height(c, z);
+    for (std::size_t r = 0; r < h.rotors.size(); ++r)
+      if (!(h.rotors[r].hub_m[2] > 0.0)) {
+        std::ostringstream msg;
+        msg << "ground_effect.z_over_R = " << z << " puts rotor " << r << "'s hub at z = "
+            << h.rotors[r].hub_m[2] << " m, at or below the ground";
+        throw CaseError(msg.str());
+      }
+  }
+}
+
+// Samples the air velocity around rotor 0 at the ground and accumulates the time means.
+class GroundwashSampler {
+ public:
+  explicit GroundwashSampler(const Case& c)
+      : c_(c), radius_(c.rotors.front().radius_m),
+        hub_x_(c.rotors.front().hub_m[0]), hub_y_(c.rotors.front().hub_m[1]) {
+    const int n = c.output.grid_points;
+    const double half = c.output.grid_extent_over_R * radius_, z = c.bl_thickness_m();
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double x = hub_x_ - half + 2.0 * half * i / (n - 1);
+        const double y = hub_y_ - half + 2.0 * half * j / (n - 1);
+        points_.insert(points_.end(), {x, y, z});
+      }
+    grid_count_ = points_.size() / 3;
+    for (double s : kStations)
+      for (int h = 0; h < kHeights; ++h)
+        for (int k = 0; k < kAzimuths; ++k) {
+          const double psi = 2.0 * kPi * k / kAzimuths;
+          points_.insert(points_.end(),
+                         {hub_x_ + s * radius_ * std::cos(psi),
+                          hub_y_ + s * radius_ * std::sin(psi), height(h) * radius_});
+        }
+    sum_u_.assign(grid_count_, 0.0);
+    sum_v_.assign(grid_count_, 0.0);
+    sum_speed_.assign(grid_count_, 0.0);
+    sum_vr_.assign(std::size(kStations) * kHeights, 0.0);
+  }
+
+  void sample(const Simulation& sim) {
+    std::vector<double> vel(points_.size());
+    sim.velocity(points_.data(), points_.size() / 3, vel.data());
+    for (std::size_t p = 0; p < grid_count_; ++p) {
+      const double u = vel[3 * p], v = vel[3 * p + 1];
+      sum_u_[p] += u;
+      sum_v_[p] += v;
+      sum_speed_[p] += std::hypot(u, v);
+    }
+    const double* pv = vel.data() + 3 * grid_count_;
+    for (std::size_t sh = 0; sh < sum_vr_.size(); ++sh)
+      for (int k = 0; k < kAzimuths; ++k, pv += 3) {
+        const double psi = 2.0 * kPi * k / kAzimuths;
+        sum_vr_[sh] += pv[0] * std::cos(psi) + pv[1] * std::sin(psi);
+      }
+    ++samples_;
+  }
+
+  GroundwashResult result(double thrust_N, double dt, double period) const {
+    GroundwashResult g;
+    g.bl_thickness_m = c_.bl_thickness_m();
+    g.samples = samples_;
+    g.averaged_turns = double(samples_) * dt / period;
+    g.v_h_mps = hover_velocity(thrust_N, c_.air.density_kg_m3, radius_);
+    const double n = samples_ > 0 ? double(samples_) : kNaN;  // no sample: means are nan
+    g.max_mean_speed_mps = g.r_of_max_over_R = g.under_hub_max_mps = kNaN;
+    for (std::size_t p = 0; p < grid_count_; ++p) {
+      GroundwashPoint q;
+      q.x_m = points_[3 * p];
+      q.y_m = points_[3 * p + 1];
+      q.r_over_R = std::hypot(q.x_m - hub_x_, q.y_m - hub_y_) / radius_;
+      q.mean_u_mps = sum_u_[p] / n;
+      q.mean_v_mps = sum_v_[p] / n;
+      q.mean_vector_mps = std::hypot(q.mean_u_mps, q.mean_v_mps);
+      q.mean_speed_mps = sum_speed_[p] / n;
+      // !(a <= b) rather than a > b so that the first value replaces the nan start; without
+      // samples every mean is nan and so are the maxima.
+      if (samples_ > 0 && !(q.mean_vector_mps <= g.max_mean_speed_mps)) {
+        g.max_mean_speed_mps = q.mean_vector_mps;
+        g.r_of_max_over_R = q.r_over_R;
+      }
+      if (samples_ > 0 && q.r_over_R <= kUnderHub && !(q.mean_vector_mps <= g.under_hub_max_mps))
+        g.under_hub_max_mps = q.mean_vector_mps;
+      g.grid.push_back(q);
+    }
+    for (std::size_t s = 0; s < std::size(kStations); ++s) {
+      RadialProfile prof;
+      prof.r_over_R = kStations[s];
+      double largest = -1.0;
+      for (int h = 0; h < kHeights; ++h) {
+        const double vr = sum_vr_[s * kHeights + h] / (n * kAzimuths);
+        prof.z_over_R.push_back(height(h));
+        prof.vr_over_vh.push_back(vr / g.v_h_mps);
+        if (std::abs(vr) > largest) {
+          largest = std::abs(vr);
+          prof.z_over_R_of_max = height(h);
+        }
+      }
+      if (largest < 0.0) prof.z_over_R_of_max = kNaN;
+      g.profiles.push_back(std::move(prof));
+    }
+    return g;
+  }
+
+ private:
+  static double height(int h) { return kLowestZ + (kHighestZ - kLowestZ) * h / (kHeights - 1); }
+
+  const Case& c_;
+  double radius_, hub_x_, hub_y_;
+  std::vector<double> points_;  // grid points, then stations x heights x azimuths
+  std::size_t grid_count_ = 0;
+  std::vector<double> sum_u_, sum_v_, sum_speed_, sum_vr_;
+  std::size_t samples_ = 0;
+};
+
+NumberTable history_table(std::size_t rotors) {
+  NumberTable t;
+  t.columns.push_back("t_s");  // time of the lifting-line solution of the step
+  for (std::size_t r = 0; r < rotors; ++r)
+    for (const char* q : {"thrust_N", "CT", "power_W", "induced_power_W", "collective_deg"})
+      t.columns.push_back("rotor" + std::to_string(r) + "_" + q);
+  t.columns.push_back("markers");  // free markers after the step
+  return t;
+}
+
+bool has_full_revolution(const Simulation& sim) {
+  return sim.steps() >= std::max(1L, std::lround(sim.revolution_period() / sim.dt()));
+}
+
+// A trim to induced power counts as converged within this relative error.
+constexpr double kPowerTrimTolerance = 0.01;
+
+struct TurnsResult {
+  RotorResult mean;  // rotor 0, last revolution
+  bool trim_converged = true;
+};
+
+// `revolutions` turns of case `c`, with `setup` applied to the fresh simulation; nullopt when
+// stopped first.
+std::optional<TurnsResult> run_turns(const Case& c, double revolutions, Tracker& tracker,
+                                     const std::function<void(Simulation&)>& setup) {
+  Simulation sim(c);
+  if (setup) setup(sim);
+  const double end = revolutions * sim.revolution_period();
+  const long n = steps_to(sim, end);
+  while (sim.steps() < n) {
+    if (tracker.stop()) return std::nullopt;
+    sim.step();
+    tracker.report(sim.time());
+  }
+  tracker.end_phase(end);
+  const RotorResult mean =
+      has_full_revolution(sim) ? sim.revolution_mean().front() : sim.rotor_results().front();
+  return TurnsResult{mean, sim.trim_converged(0, kPowerTrimTolerance)};
+}
+
+// The [ground_effect] sweep on the held case; stops (keeping finished heights) when asked.
+GroundEffectResult run_sweep(const Case& held, const GroundEffectSweep& sweep, Tracker& tracker,
+                             bool& interrupted) {
+  GroundEffectResult out;
+  out.oge_thrust_N = out.oge_induced_power_W = kNaN;
+  Case oge = held;
+  oge.ground.images = false;
+  tracker.phase("ground effect: out of ground effect reference");
+  const auto ref = run_turns(oge, sweep.revolutions, tracker, {});
+  if (!ref) {
+    interrupted = true;
+    return out;
+  }
+  out.oge_thrust_N = ref->mean.thrust_N;
+  out.oge_induced_power_W = ref->mean.induced_power_W;
+  for (double z : sweep.z_over_R) {
+    const Case h = at_height(held, z);
+    std::ostringstream at;
+    at << " at z/R = " << z;
+    tracker.phase("ground effect: constant collective" + at.str());
+    const auto cc = run_turns(h, sweep.revolutions, tracker, {});
+    if (!cc) break;
+    tracker.phase("ground effect: constant power" + at.str());
+    const double p_oge = out.oge_induced_power_W;
+    const auto cp = run_turns(h, sweep.revolutions, tracker, [p_oge](Simulation& s) {
+      s.set_trim_target(0, TrimTarget::induced_power, p_oge);
+    });
+    if (!cp) break;
+    GroundEffectPoint pt;
+    pt.z_over_R = z;
+    pt.thrust_constant_collective_N = cc->mean.thrust_N;
+    pt.thrust_constant_power_N = cp->mean.thrust_N;
+    pt.thrust_ratio_constant_collective = cc->mean.thrust_N / out.oge_thrust_N;
+    pt.thrust_ratio_constant_power = cp->mean.thrust_N / out.oge_thrust_N;
+    pt.power_trim_converged = cp->trim_converged;
+    pt.cheeseman_bennett = cheeseman_bennett_ratio(z);
+    pt.relative_difference_constant_power =
+        (pt.thrust_ratio_constant_power - pt.cheeseman_bennett) / pt.cheeseman_bennett;
+    out.points.push_back(pt);
+  }
+  interrupted = out.points.size() < sweep.z_over_R.size();
+  return out;
+}
+
+}  // namespace
+
+double cheeseman_bennett_ratio(double z_over_R) {
+  const double a = 1.0 / (4.0 * z_over_R);
+  return 1.0 / (1.0 - a * a);
+}
+
+RunResult run_case(const Case& c, const RunObserver& observer) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  check_sweep(c);
+  RunResult res;
+
+  // Planned simulated time of the phases that report progress, for one progress bar.
+  double total = c.run.duration_s;
+  if (c.ground_effect)
+    total += (1.0 + 2.0 * double(c.ground_effect->z_over_R.size())) *
+             c.ground_effect->revolutions * 60.0 / c.rotors.front().rpm;
+  Tracker tracker(observer, total);
+
+  if (!c.rotors.empty()) tracker.phase("trim out of ground effect");
+  res.trim_collective_deg = trim_collectives_out_of_ground_effect(c);
+  const Case held = held_case(c, res.trim_collective_deg);
+
+  tracker.phase("main run");
+  Simulation sim(held);
+  res.history = history_table(sim.rotor_count());
+  std::optional<GroundwashSampler> sampler;
+  if (!c.rotors.empty()) sampler.emplace(held);
+  const long n = steps_to(sim, c.run.duration_s);
+  // Averaged: the last average_turns turns, or the whole run when it is shorter.
+  const long average_steps =
+      std::lround(c.output.average_turns * sim.revolution_period() / sim.dt());
+  while (sim.steps() < n) {
+    if (tracker.stop()) {
+      res.interrupted = true;
+      break;
+    }
+    std::vector<double> row{sim.time()};
+    sim.step();
+    for (const RotorResult& r : sim.rotor_results())
+      row.insert(row.end(), {r.thrust_N, r.CT, r.power_W, r.induced_power_W, r.collective_deg});
+    row.push_back(double(sim.markers()));
+    res.history.rows.push_back(std::move(row));
+    if (sampler && sim.steps() > n - average_steps) sampler->sample(sim);
+    tracker.report(sim.time());
+  }
+  tracker.end_phase(c.run.duration_s);
+
+  res.rotors = has_full_revolution(sim) ? sim.revolution_mean() : sim.rotor_results();
+  if (sampler)
+    res.groundwash =
+        sampler->result(res.rotors.front().thrust_N, sim.dt(), sim.revolution_period());
+  res.markers = sim.markers();
+  res.sim_time_s = sim.time();
+  res.steps = sim.steps();
+  res.rhs_evaluations = sim.rhs_evaluations();
+  res.wake = sim.wake_snapshot();
+
+  if (c.ground_effect && !res.interrupted)
+    res.ground_effect = run_sweep(held, *c.ground_effect, tracker, res.interrupted);
+
+  res.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return res;
+}
+
+}  // namespace dustwake
