@@ -90,7 +90,7 @@ struct WakeSettings {
   double core_radius_chords = 0.1;   ///< wake.core_radius_chords: r_0 / chord, (0, 5]
   double squire_delta = 100.0;       ///< wake.squire_delta: turbulent-viscosity factor, [1, 1e4]
   double rtol = 1e-3;                ///< wake.rtol: ARKODE relative tolerance, [1e-10, 1e-1]
-  double atol_m = 1e-3;              ///< wake.atol_m: ARKODE absolute tolerance, m, [1e-12, 1]
+  double atol_m = 1e-2;              ///< wake.atol_m: ARKODE absolute tolerance, m, [1e-12, 1]
   WakeStart start = WakeStart::prescribed;  ///< wake.start: "prescribed" | "impulsive"
 };
 

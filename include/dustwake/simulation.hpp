@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -88,7 +89,9 @@ class Simulation {
 /// Trims every rotor that has trim_thrust_N out of ground effect (images off) with the case's
 /// wake, over at most `max_revolutions` turns; returns the collective of every rotor, deg
 /// (rotors with collective_deg keep theirs). Throws CaseError if a trim does not converge.
-std::vector<double> trim_collectives_out_of_ground_effect(const Case& c,
-                                                          double max_revolutions = 16.0);
+/// `should_stop`, polled every revolution, ends the trim early with the collectives so far.
+std::vector<double> trim_collectives_out_of_ground_effect(
+    const Case& c, double max_revolutions = 16.0,
+    const std::function<bool()>& should_stop = {});
 
 }  // namespace dustwake

@@ -212,34 +212,50 @@ bool has_full_revolution(const Simulation& sim) {
   return sim.steps() >= std::max(1L, std::lround(sim.revolution_period() / sim.dt()));
 }
 
-// A trim to induced power counts as converged within this relative error.
-constexpr double kPowerTrimTolerance = 0.01;
+// Loads are averaged over the last revolutions of a run: a free wake is not exactly
+// periodic, and one revolution's mean scatters by a per cent or two.
+constexpr int kAveragedRevolutions = 3;
 
 struct TurnsResult {
-  RotorResult mean;  // rotor 0, last revolution
-  bool trim_converged = true;
+  RotorResult mean;  // rotor 0, mean of the last kAveragedRevolutions revolution means
 };
 
-// `revolutions` turns of case `c`, with `setup` applied to the fresh simulation; nullopt when
-// stopped first.
-std::optional<TurnsResult> run_turns(const Case& c, double revolutions, Tracker& tracker,
-                                     const std::function<void(Simulation&)>& setup) {
+// `revolutions` turns of case `c`; nullopt when stopped first.
+std::optional<TurnsResult> run_turns(const Case& c, double revolutions, Tracker& tracker) {
   Simulation sim(c);
-  if (setup) setup(sim);
   const double end = revolutions * sim.revolution_period();
   const long n = steps_to(sim, end);
+  const long per_rev = std::max(1L, std::lround(sim.revolution_period() / sim.dt()));
+  std::vector<RotorResult> means;
   while (sim.steps() < n) {
     if (tracker.stop()) return std::nullopt;
     sim.step();
     tracker.report(sim.time());
+    if (sim.steps() % per_rev == 0) means.push_back(sim.revolution_mean().front());
   }
   tracker.end_phase(end);
-  const RotorResult mean =
-      has_full_revolution(sim) ? sim.revolution_mean().front() : sim.rotor_results().front();
-  return TurnsResult{mean, sim.trim_converged(0, kPowerTrimTolerance)};
+  if (means.empty()) return TurnsResult{sim.rotor_results().front()};
+  const std::size_t first = means.size() > kAveragedRevolutions ? means.size() - kAveragedRevolutions : 0;
+  RotorResult m;
+  const double count = double(means.size() - first);
+  for (std::size_t i = first; i < means.size(); ++i) {
+    m.thrust_N += means[i].thrust_N / count;
+    m.power_W += means[i].power_W / count;
+    m.induced_power_W += means[i].induced_power_W / count;
+    m.collective_deg += means[i].collective_deg / count;
+  }
+  return TurnsResult{m};
 }
 
+// Collective step of the second constant-collective run at each height, from which the thrust
+// at the out-of-ground-effect induced power is interpolated.
+constexpr double kPowerProbeDeg = 0.5;
+
 // The [ground_effect] sweep on the held case; stops (keeping finished heights) when asked.
+// Constant power (the paper's comparison, at constant induced power since the wake model is
+// inviscid like the paper's): two runs at each height, at the held collective and
+// kPowerProbeDeg above it, and the thrust at P_i = P_i,OGE by linear interpolation in
+// (P_i, T) between them. No controller: the result does not depend on a trim's settling.
 GroundEffectResult run_sweep(const Case& held, const GroundEffectSweep& sweep, Tracker& tracker,
                              bool& interrupted) {
   GroundEffectResult out;
@@ -247,7 +263,7 @@ GroundEffectResult run_sweep(const Case& held, const GroundEffectSweep& sweep, T
   Case oge = held;
   oge.ground.images = false;
   tracker.phase("ground effect: out of ground effect reference");
-  const auto ref = run_turns(oge, sweep.revolutions, tracker, {});
+  const auto ref = run_turns(oge, sweep.revolutions, tracker);
   if (!ref) {
     interrupted = true;
     return out;
@@ -259,21 +275,24 @@ GroundEffectResult run_sweep(const Case& held, const GroundEffectSweep& sweep, T
     std::ostringstream at;
     at << " at z/R = " << z;
     tracker.phase("ground effect: constant collective" + at.str());
-    const auto cc = run_turns(h, sweep.revolutions, tracker, {});
+    const auto cc = run_turns(h, sweep.revolutions, tracker);
     if (!cc) break;
-    tracker.phase("ground effect: constant power" + at.str());
+    tracker.phase("ground effect: collective +0.5 deg" + at.str());
+    Case probe = h;
+    for (auto& r : probe.rotors) r.collective_deg = *r.collective_deg + kPowerProbeDeg;
+    const auto up = run_turns(probe, sweep.revolutions, tracker);
+    if (!up) break;
     const double p_oge = out.oge_induced_power_W;
-    const auto cp = run_turns(h, sweep.revolutions, tracker, [p_oge](Simulation& s) {
-      s.set_trim_target(0, TrimTarget::induced_power, p_oge);
-    });
-    if (!cp) break;
+    const double p1 = cc->mean.induced_power_W, p2 = up->mean.induced_power_W;
+    const double w = (p_oge - p1) / (p2 - p1);
     GroundEffectPoint pt;
     pt.z_over_R = z;
     pt.thrust_constant_collective_N = cc->mean.thrust_N;
-    pt.thrust_constant_power_N = cp->mean.thrust_N;
+    pt.thrust_constant_power_N = cc->mean.thrust_N + w * (up->mean.thrust_N - cc->mean.thrust_N);
     pt.thrust_ratio_constant_collective = cc->mean.thrust_N / out.oge_thrust_N;
-    pt.thrust_ratio_constant_power = cp->mean.thrust_N / out.oge_thrust_N;
-    pt.power_trim_converged = cp->trim_converged;
+    pt.thrust_ratio_constant_power = pt.thrust_constant_power_N / out.oge_thrust_N;
+    // Interpolated, or extrapolated by at most half the probe: then the line is trusted.
+    pt.power_trim_converged = std::isfinite(w) && w > -0.5 && w < 1.5;
     pt.cheeseman_bennett = cheeseman_bennett_ratio(z);
     pt.relative_difference_constant_power =
         (pt.thrust_ratio_constant_power - pt.cheeseman_bennett) / pt.cheeseman_bennett;
@@ -298,12 +317,13 @@ RunResult run_case(const Case& c, const RunObserver& observer) {
   // Planned simulated time of the phases that report progress, for one progress bar.
   double total = c.run.duration_s;
   if (c.ground_effect)
-    total += (1.0 + 2.0 * double(c.ground_effect->z_over_R.size())) *
+    total += (1.0 + 2.0 * double(c.ground_effect->z_over_R.size())) *  // OGE + 2 per height
              c.ground_effect->revolutions * 60.0 / c.rotors.front().rpm;
   Tracker tracker(observer, total);
 
   if (!c.rotors.empty()) tracker.phase("trim out of ground effect");
-  res.trim_collective_deg = trim_collectives_out_of_ground_effect(c);
+  res.trim_collective_deg =
+      trim_collectives_out_of_ground_effect(c, 16.0, [&tracker] { return tracker.stop(); });
   const Case held = held_case(c, res.trim_collective_deg);
 
   tracker.phase("main run");

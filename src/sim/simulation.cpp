@@ -71,7 +71,7 @@ struct Simulation::Impl {
       } else {
         tc.target = TrimTarget::thrust;
         tc.value = *spec.trim_thrust_N;
-        theta = initial_collective(g, tc.value);
+        theta = 0.0;  // set below, once the rotor's sections exist
       }
       tc.analytic_slope = blade_element_slope(g, spec.trim_thrust_N.value_or(1e4), c.air.density_kg_m3);
       trim.push_back(tc);
@@ -79,6 +79,8 @@ struct Simulation::Impl {
       sections.emplace_back(spec.blades, std::vector<rotor::Section>(g.panels()));
       smallest = std::min(smallest, c.wake.azimuth_step_deg * kDeg / std::abs(g.omega()));
     }
+    for (std::size_t r = 0; r < c.rotors.size(); ++r)
+      if (trim[r].target == TrimTarget::thrust) collective[r] = initial_collective(r, trim[r].value);
     if (!c.rotors.empty()) {
       step_dt = smallest;
       period = 2.0 * kPi / std::abs(geometry.front()->omega());
@@ -97,35 +99,45 @@ struct Simulation::Impl {
   // prescribed developed wake carrying their circulation: a start close to the periodic
   // hover state, instead of an impulsive start whose starting vortex lingers for many turns.
   void seed_prescribed_wakes() {
-    const double rho = c.air.density_kg_m3;
     for (std::size_t r = 0; r < geometry.size(); ++r) {
-      const auto& g = *geometry[r];
-      double inflow = 0.0;
-      rotor::RotorLoads l;
-      for (int it = 0; it < 50; ++it) {
-        for (int b = 0; b < g.blades(); ++b)
-          for (int j = 0; j < g.panels(); ++j)
-            sections[r][b][j] = rotor::solve_section(g, b, j, 0.0, wind - Vec3(0, 0, inflow),
-                                                     collective[r]);
-        l = rotor::rotor_loads(g, sections[r], rho, collective[r]);
-        inflow = 0.5 * inflow + 0.5 * rotor::hover_induced_velocity(l.thrust_N, rho, g.spec().radius_m);
-      }
+      const rotor::RotorLoads l = uniform_inflow_loads(r, collective[r]);
       set_releases();
+      const auto& g = *geometry[r];
       const double min_height = images() ? 0.02 * g.spec().radius_m : -1e300;
       wakes[r]->seed_prescribed(std::max(l.CT, 1e-4), step_dt, min_height);
     }
   }
 
-  // Blade-element estimate of the collective for a thrust, ideal uniform inflow
-  // (theta_0.75 = 6 C_T/(sigma a) + 3/2 sqrt(C_T/2), Leishman eq. 3.63), as a start value.
-  double initial_collective(const rotor::RotorGeometry& g, double thrust) const {
-    const RotorSpec& s = g.spec();
+  // Thrust of rotor r at collective theta in uniform momentum inflow v = sqrt(T/(2 rho A))
+  // (fixed point on T): the blade-element estimate used to start a trim and the wake.
+  rotor::RotorLoads uniform_inflow_loads(std::size_t r, double theta) {
+    const auto& g = *geometry[r];
     const double rho = c.air.density_kg_m3;
-    const double area = kPi * s.radius_m * s.radius_m, tip = std::abs(g.omega()) * s.radius_m;
-    const double ct = thrust / (rho * area * tip * tip);
-    const double sigma = s.blades * s.chord_m / (kPi * s.radius_m);
-    return 6.0 * ct / (sigma * s.airfoil.lift_slope_per_rad) + 1.5 * std::sqrt(ct / 2.0) +
-           s.airfoil.zero_lift_deg * kDeg;
+    double inflow = 0.0;
+    rotor::RotorLoads l;
+    for (int it = 0; it < 50; ++it) {
+      for (int b = 0; b < g.blades(); ++b)
+        for (int j = 0; j < g.panels(); ++j)
+          sections[r][b][j] = rotor::solve_section(g, b, j, 0.0, wind - Vec3(0, 0, inflow), theta);
+      l = rotor::rotor_loads(g, sections[r], rho, theta);
+      inflow = 0.5 * inflow + 0.5 * rotor::hover_induced_velocity(l.thrust_N, rho, g.spec().radius_m);
+    }
+    return l;
+  }
+
+  // The collective for a thrust in uniform inflow, by secant steps from 8 deg.
+  double initial_collective(std::size_t r, double thrust) {
+    double a = 8.0 * kDeg, b = 9.0 * kDeg;
+    double fa = uniform_inflow_loads(r, a).thrust_N - thrust;
+    for (int it = 0; it < 30 && std::abs(fa) > 1e-6 * thrust; ++it) {
+      const double fb = uniform_inflow_loads(r, b).thrust_N - thrust;
+      if (fb == fa) break;
+      const double next = b - fb * (b - a) / (fb - fa);
+      a = b;
+      fa = fb;
+      b = next;
+    }
+    return a;
   }
 
   bool images() const { return c.ground.images; }
@@ -439,7 +451,8 @@ std::vector<FilamentSnapshot> Simulation::wake_snapshot() const {
   return out;
 }
 
-std::vector<double> trim_collectives_out_of_ground_effect(const Case& c, double max_revolutions) {
+std::vector<double> trim_collectives_out_of_ground_effect(const Case& c, double max_revolutions,
+                                                          const std::function<bool()>& should_stop) {
   Case oge = c;
   oge.ground.images = false;
   Simulation sim(oge);
@@ -455,9 +468,10 @@ std::vector<double> trim_collectives_out_of_ground_effect(const Case& c, double 
   std::vector<std::vector<RotorResult>> history;
   const long per_rev = std::lround(sim.revolution_period() / sim.dt());
   for (int rev = 0; rev < int(max_revolutions); ++rev) {
+    if (should_stop && should_stop()) return out;
     for (long k = 0; k < per_rev; ++k) sim.step();
     history.push_back(sim.revolution_mean());
-    if (history.size() < std::size_t(kWindow) + 2) continue;  // let the start-up pass
+    if (history.size() < std::size_t(kWindow) + 1) continue;  // let the start-up pass
     bool converged = true;
     for (std::size_t r = 0; r < c.rotors.size(); ++r) {
       if (!c.rotors[r].trim_thrust_N) continue;

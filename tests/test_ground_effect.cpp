@@ -1,0 +1,63 @@
+// The Bo105 in ground effect (SPEC 8.1, 8.2): thrust gain against Cheeseman & Bennett at
+// constant induced power (the paper's Fig. 3), and the groundwash at z/R = 1.
+// One run_case() of the ground-effect sweep case serves both test cases: its main run is the
+// hover at z/R = 1 with the groundwash averaged over its last three turns.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+
+#include "dustwake/case.hpp"
+#include "dustwake/run.hpp"
+
+namespace {
+
+const dustwake::RunResult& sweep_run() {
+  static const dustwake::RunResult result = [] {
+    const dustwake::Case c = dustwake::load_case_file(
+        std::string(DUSTWAKE_SOURCE_DIR) + "/examples/ground_effect_sweep.toml",
+        {"run.duration_s=1.42",  // 10 rotor turns at 424 rpm
+         "wake.turns=8", "ground_effect.revolutions=10", "output.grid_points=31"});
+    return dustwake::run_case(c);
+  }();
+  return result;
+}
+
+}  // namespace
+
+TEST_CASE("ground effect: thrust gain at constant induced power against Cheeseman-Bennett") {
+  const auto& ge = sweep_run().ground_effect.value();
+  REQUIRE(ge.points.size() == 4);
+  double previous = 1e9, worst = 0.0;
+  for (const auto& p : ge.points) {
+    MESSAGE("z/R = " << p.z_over_R << ": T/T_OGE constant power " << p.thrust_ratio_constant_power
+                     << " (interpolated: " << p.power_trim_converged << "), constant collective "
+                     << p.thrust_ratio_constant_collective << ", Cheeseman-Bennett "
+                     << p.cheeseman_bennett << ", difference "
+                     << 100 * p.relative_difference_constant_power << "%");
+    CHECK(p.power_trim_converged);
+    CHECK(p.thrust_ratio_constant_power > 1.0);
+    CHECK(p.thrust_ratio_constant_power < previous);  // falls with height
+    CHECK(std::abs(p.relative_difference_constant_power) < 0.10);
+    previous = p.thrust_ratio_constant_power;
+    worst = std::max(worst, std::abs(p.relative_difference_constant_power));
+  }
+  MESSAGE("largest difference from Cheeseman-Bennett: " << 100 * worst << "% (goal 5%)");
+}
+
+TEST_CASE("groundwash of the Bo105 at z/R = 1, averaged over three turns") {
+  const auto& g = sweep_run().groundwash;
+  MESSAGE("averaged " << g.averaged_turns << " turns; max mean speed " << g.max_mean_speed_mps
+                      << " m/s at r/R = " << g.r_of_max_over_R << "; under the hub "
+                      << g.under_hub_max_mps << " m/s");
+  CHECK(g.averaged_turns >= 3.0 - 1e-9);
+  CHECK(g.max_mean_speed_mps > 18.0);
+  CHECK(g.max_mean_speed_mps < 36.0);
+  CHECK(g.r_of_max_over_R > 1.2);
+  CHECK(g.r_of_max_over_R < 2.3);
+  CHECK(g.under_hub_max_mps < 0.2 * g.max_mean_speed_mps);
+  for (const auto& p : g.profiles) {
+    MESSAGE("r/R = " << p.r_over_R << ": largest |V_r| at z/R = " << p.z_over_R_of_max);
+    if (p.r_over_R >= 1.5) CHECK(p.z_over_R_of_max < 0.25);  // outwash hugs the ground
+  }
+}
