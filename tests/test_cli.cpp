@@ -101,7 +101,7 @@ TEST_CASE("run_case and write_run: a tiny complete run") {
   CHECK(r.history.rows.size() == 24);
   CHECK(r.history.columns.size() == 7);
   CHECK(r.groundwash.grid.size() == 25);
-  CHECK(r.groundwash.samples == 12);
+  CHECK(r.groundwash.samples == 6);  // every second step of the last turn
   CHECK(r.groundwash.averaged_turns == doctest::Approx(1.0));
   CHECK(std::isfinite(r.groundwash.max_mean_speed_mps));
   CHECK(std::isfinite(r.groundwash.under_hub_max_mps));  // the grid centre is under the hub

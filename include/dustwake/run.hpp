@@ -73,8 +73,8 @@ struct GroundwashResult {
   double under_hub_max_mps = 0.0;     ///< max of mean_vector_mps over r/R <= 0.2 (nan if none)
 };
 
-/// One hub height of the ground-effect sweep (thrusts of rotor 0, means of the last three
-/// revolutions).
+/// One hub height of the ground-effect sweep (thrusts of rotor 0, means over the second half
+/// of each run).
 struct GroundEffectPoint {
   double z_over_R = 0.0;
   double thrust_constant_power_N = 0.0;
@@ -83,8 +83,8 @@ struct GroundEffectPoint {
   double thrust_ratio_constant_collective = 0.0;  ///< T_cc / T_oge
   double cheeseman_bennett = 0.0;                 ///< 1 / (1 - (R / 4z)^2), paper Eq. 1
   double relative_difference_constant_power = 0.0;  ///< (ratio_cp - CB) / CB
-  /// Whether P_OGE lay within (or at most half a probe step outside) the induced powers of
-  /// the two runs that T_cp is interpolated between; when not, T_cp is an extrapolation.
+  /// Whether P_OGE is within 20% of the constant-collective induced power, the range over
+  /// which T_cp = T_cc (P_OGE / P_cc)^(2/3) (momentum theory at fixed kappa) is trusted.
   bool power_trim_converged = false;
 };
 

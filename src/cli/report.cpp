@@ -85,7 +85,7 @@ void print_run_report(std::ostream& os, const Case& c, const RunResult& r,
                 100.0 * p.relative_difference_constant_power);
     }
     if (unconverged)
-      os << "  * power trim not within 1 % after ground_effect.revolutions turns\n";
+      os << "  * P_OGE more than 20 % from the constant-collective power: T_cp extrapolated\n";
   }
   os << fmt("outputs in %s (%ld steps, %.3g s simulated, wall time %.1f s)\n", out_dir.c_str(),
             r.steps, r.sim_time_s, r.wall_time_s);

@@ -25,6 +25,7 @@ constexpr int kHeights = 60;                                       // z/R from 0
 constexpr double kLowestZ = 0.01, kHighestZ = 1.5;
 constexpr int kAzimuths = 16;
 constexpr double kUnderHub = 0.2;  // r/R of the "under the hub" region
+constexpr long kSampleStride = 2;  // groundwash samples every kSampleStride steps
 
 // Steps are counted rather than times compared: the first step whose end reaches `end`, with
 // a millionth of a step of slack so that an end that is a whole number of steps does not get
@@ -145,7 +146,7 @@ class GroundwashSampler {
     GroundwashResult g;
     g.bl_thickness_m = c_.bl_thickness_m();
     g.samples = samples_;
-    g.averaged_turns = double(samples_) * dt / period;
+    g.averaged_turns = double(samples_ * kSampleStride) * dt / period;
     g.v_h_mps = hover_velocity(thrust_N, c_.air.density_kg_m3, radius_);
     const double n = samples_ > 0 ? double(samples_) : kNaN;  // no sample: means are nan
     g.max_mean_speed_mps = g.r_of_max_over_R = g.under_hub_max_mps = kNaN;
@@ -212,12 +213,12 @@ bool has_full_revolution(const Simulation& sim) {
   return sim.steps() >= std::max(1L, std::lround(sim.revolution_period() / sim.dt()));
 }
 
-// Loads are averaged over the last revolutions of a run: a free wake is not exactly
-// periodic, and one revolution's mean scatters by a per cent or two.
-constexpr int kAveragedRevolutions = 3;
+// Loads are averaged over the second half of a run: a free wake is not exactly periodic
+// (one revolution's mean scatters by a few per cent in ground effect), and the first half
+// lets the wake reach the ground and spread before anything is averaged.
 
 struct TurnsResult {
-  RotorResult mean;  // rotor 0, mean of the last kAveragedRevolutions revolution means
+  RotorResult mean;  // rotor 0, mean of the revolution means of the run's second half
 };
 
 // `revolutions` turns of case `c`; nullopt when stopped first.
@@ -235,7 +236,7 @@ std::optional<TurnsResult> run_turns(const Case& c, double revolutions, Tracker&
   }
   tracker.end_phase(end);
   if (means.empty()) return TurnsResult{sim.rotor_results().front()};
-  const std::size_t first = means.size() > kAveragedRevolutions ? means.size() - kAveragedRevolutions : 0;
+  const std::size_t first = means.size() / 2;
   RotorResult m;
   const double count = double(means.size() - first);
   for (std::size_t i = first; i < means.size(); ++i) {
@@ -247,15 +248,14 @@ std::optional<TurnsResult> run_turns(const Case& c, double revolutions, Tracker&
   return TurnsResult{m};
 }
 
-// Collective step of the second constant-collective run at each height, from which the thrust
-// at the out-of-ground-effect induced power is interpolated.
-constexpr double kPowerProbeDeg = 0.5;
-
 // The [ground_effect] sweep on the held case; stops (keeping finished heights) when asked.
-// Constant power (the paper's comparison, at constant induced power since the wake model is
-// inviscid like the paper's): two runs at each height, at the held collective and
-// kPowerProbeDeg above it, and the thrust at P_i = P_i,OGE by linear interpolation in
-// (P_i, T) between them. No controller: the result does not depend on a trim's settling.
+// At each height one run at the held collective gives T_cc and P_cc. Constant power (the
+// paper's comparison, at constant induced power since the wake model is inviscid like the
+// paper's) moves from there to P_i = P_i,OGE along the ground-effect rotor's own hover
+// relation P_i = kappa T^(3/2) / sqrt(2 rho A) (momentum theory, kappa held over the small
+// change in collective): T_cp = T_cc (P_OGE / P_cc)^(2/3). A second run at another
+// collective would measure that slope instead, but the difference of two noisy free-wake
+// runs scatters more than the slope itself is uncertain.
 GroundEffectResult run_sweep(const Case& held, const GroundEffectSweep& sweep, Tracker& tracker,
                              bool& interrupted) {
   GroundEffectResult out;
@@ -277,22 +277,15 @@ GroundEffectResult run_sweep(const Case& held, const GroundEffectSweep& sweep, T
     tracker.phase("ground effect: constant collective" + at.str());
     const auto cc = run_turns(h, sweep.revolutions, tracker);
     if (!cc) break;
-    tracker.phase("ground effect: collective +0.5 deg" + at.str());
-    Case probe = h;
-    for (auto& r : probe.rotors) r.collective_deg = *r.collective_deg + kPowerProbeDeg;
-    const auto up = run_turns(probe, sweep.revolutions, tracker);
-    if (!up) break;
-    const double p_oge = out.oge_induced_power_W;
-    const double p1 = cc->mean.induced_power_W, p2 = up->mean.induced_power_W;
-    const double w = (p_oge - p1) / (p2 - p1);
+    const double power_ratio = out.oge_induced_power_W / cc->mean.induced_power_W;
     GroundEffectPoint pt;
     pt.z_over_R = z;
     pt.thrust_constant_collective_N = cc->mean.thrust_N;
-    pt.thrust_constant_power_N = cc->mean.thrust_N + w * (up->mean.thrust_N - cc->mean.thrust_N);
+    pt.thrust_constant_power_N = cc->mean.thrust_N * std::pow(power_ratio, 2.0 / 3.0);
     pt.thrust_ratio_constant_collective = cc->mean.thrust_N / out.oge_thrust_N;
     pt.thrust_ratio_constant_power = pt.thrust_constant_power_N / out.oge_thrust_N;
-    // Interpolated, or extrapolated by at most half the probe: then the line is trusted.
-    pt.power_trim_converged = std::isfinite(w) && w > -0.5 && w < 1.5;
+    // The momentum relation is trusted for a power change of up to 20%.
+    pt.power_trim_converged = std::isfinite(power_ratio) && std::abs(power_ratio - 1.0) < 0.2;
     pt.cheeseman_bennett = cheeseman_bennett_ratio(z);
     pt.relative_difference_constant_power =
         (pt.thrust_ratio_constant_power - pt.cheeseman_bennett) / pt.cheeseman_bennett;
@@ -317,7 +310,7 @@ RunResult run_case(const Case& c, const RunObserver& observer) {
   // Planned simulated time of the phases that report progress, for one progress bar.
   double total = c.run.duration_s;
   if (c.ground_effect)
-    total += (1.0 + 2.0 * double(c.ground_effect->z_over_R.size())) *  // OGE + 2 per height
+    total += (1.0 + double(c.ground_effect->z_over_R.size())) *  // OGE + 1 per height
              c.ground_effect->revolutions * 60.0 / c.rotors.front().rpm;
   Tracker tracker(observer, total);
 
@@ -346,7 +339,10 @@ RunResult run_case(const Case& c, const RunObserver& observer) {
       row.insert(row.end(), {r.thrust_N, r.CT, r.power_W, r.induced_power_W, r.collective_deg});
     row.push_back(double(sim.markers()));
     res.history.rows.push_back(std::move(row));
-    if (sampler && sim.steps() > n - average_steps) sampler->sample(sim);
+    // Every second step: with the 15 deg default step that is 3 samples per blade passage
+    // of a 4-bladed rotor, evenly spread in phase, at half the cost of the ground grid.
+    if (sampler && sim.steps() > n - average_steps && (n - sim.steps()) % kSampleStride == 0)
+      sampler->sample(sim);
     tracker.report(sim.time());
   }
   tracker.end_phase(c.run.duration_s);

@@ -1,0 +1,73 @@
+// Rotation sense and several rotors: a clockwise rotor is the mirror image (in the plane
+// y = 0) of the counter-clockwise one, so its loads must be the same to round-off; and the
+// induced flow of the mirrored wake is the mirrored flow.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "dustwake/case.hpp"
+#include "dustwake/simulation.hpp"
+
+namespace {
+
+dustwake::Case small_rotor(const char* rotation) {
+  const std::string text = std::string(R"(
+[run]
+duration_s = 0.5
+[[rotor]]
+blades = 3
+radius_m = 2.0
+chord_m = 0.15
+root_cutout = 0.2
+twist_deg = -8.0
+rpm = 900.0
+rotation = ")") + rotation + R"("
+hub_m = [1.0, 0.0, 2.0]
+collective_deg = 9.0
+stations = 10
+[wake]
+azimuth_step_deg = 20.0
+turns = 3.0
+)";
+  return dustwake::parse_case(text, {}, rotation);
+}
+
+}  // namespace
+
+TEST_CASE("a cw rotor is the mirror image of the ccw one: equal loads, mirrored flow") {
+  dustwake::Simulation ccw(small_rotor("ccw")), cw(small_rotor("cw"));
+  for (int k = 0; k < 40; ++k) {
+    ccw.step();
+    cw.step();
+  }
+  const auto a = ccw.rotor_results().at(0), b = cw.rotor_results().at(0);
+  MESSAGE("ccw T = " << a.thrust_N << " N, cw T = " << b.thrust_N << " N");
+  CHECK(a.thrust_N > 0.0);
+  CHECK(b.thrust_N == doctest::Approx(a.thrust_N).epsilon(1e-9));
+  CHECK(b.power_W == doctest::Approx(a.power_W).epsilon(1e-9));
+  const double p[3] = {1.5, 0.7, 0.6}, q[3] = {1.5, -0.7, 0.6};  // mirror points in y = 0
+  double va[3], vb[3];
+  ccw.velocity(p, 1, va);
+  cw.velocity(q, 1, vb);
+  CHECK(vb[0] == doctest::Approx(va[0]).epsilon(1e-7));
+  CHECK(vb[1] == doctest::Approx(-va[1]).epsilon(1e-7));
+  CHECK(vb[2] == doctest::Approx(va[2]).epsilon(1e-7));
+}
+
+TEST_CASE("two rotors side by side: each sees the other, symmetric pair has equal thrust") {
+  dustwake::Case pair = small_rotor("ccw");
+  pair.rotors[0].hub_m = {-2.5, 0.0, 2.0};
+  dustwake::RotorSpec right = pair.rotors[0];
+  right.hub_m = {2.5, 0.0, 2.0};
+  right.rotation = dustwake::Rotation::cw;  // counter-rotating: mirror pair in x = 0
+  right.azimuth0_deg = 180.0;
+  pair.rotors.push_back(right);
+  dustwake::Simulation sim(pair);
+  for (int k = 0; k < 30; ++k) sim.step();
+  const auto loads = sim.rotor_results();
+  MESSAGE("left T = " << loads[0].thrust_N << " N, right T = " << loads[1].thrust_N << " N");
+  CHECK(loads[1].thrust_N == doctest::Approx(loads[0].thrust_N).epsilon(1e-6));
+  dustwake::Simulation alone(small_rotor("ccw"));
+  for (int k = 0; k < 30; ++k) alone.step();
+  CHECK(std::abs(loads[0].thrust_N - alone.rotor_results()[0].thrust_N) > 1e-3);  // interacts
+}
