@@ -1,7 +1,8 @@
 // The Bo105 in ground effect (SPEC 8.1, 8.2): thrust gain against Cheeseman & Bennett at
 // constant induced power (the paper's Fig. 3), and the groundwash at z/R = 1.
-// One run_case() of the ground-effect sweep case serves both test cases: its main run is the
-// hover at z/R = 1 with the groundwash averaged over its last three turns.
+// One run_case() of the ground-effect sweep case serves both: its main run is the hover at
+// z/R = 1 with the groundwash averaged over its last three turns. One test case, because
+// CTest runs every test case in a process of its own and the sweep is the suite's longest run.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -25,8 +26,7 @@ const dustwake::RunResult& sweep_run() {
 
 }  // namespace
 
-TEST_CASE("ground effect: thrust gain at constant induced power against Cheeseman-Bennett") {
-  const auto& ge = sweep_run().ground_effect.value();
+static void check_ground_effect(const dustwake::GroundEffectResult& ge) {
   REQUIRE(ge.points.size() == 4);
   double previous = 1e9, worst = 0.0;
   for (const auto& p : ge.points) {
@@ -51,8 +51,7 @@ TEST_CASE("ground effect: thrust gain at constant induced power against Cheesema
   CHECK(ge.points.front().thrust_ratio_constant_power > 1.05);  // z/R = 0.75: 12.5% by Eq. 1
 }
 
-TEST_CASE("groundwash of the Bo105 at z/R = 1, averaged over three turns") {
-  const auto& g = sweep_run().groundwash;
+static void check_groundwash(const dustwake::GroundwashResult& g) {
   MESSAGE("averaged " << g.averaged_turns << " turns; max mean speed " << g.max_mean_speed_mps
                       << " m/s at r/R = " << g.r_of_max_over_R << "; under the hub "
                       << g.under_hub_max_mps << " m/s");
@@ -66,4 +65,11 @@ TEST_CASE("groundwash of the Bo105 at z/R = 1, averaged over three turns") {
     MESSAGE("r/R = " << p.r_over_R << ": largest |V_r| at z/R = " << p.z_over_R_of_max);
     if (p.r_over_R >= 1.5) CHECK(p.z_over_R_of_max < 0.25);  // outwash hugs the ground
   }
+}
+
+TEST_CASE("Bo105 in ground effect: thrust gain against Cheeseman-Bennett, groundwash at z/R = 1") {
+  const dustwake::RunResult& run = sweep_run();
+  REQUIRE(run.ground_effect.has_value());
+  check_ground_effect(*run.ground_effect);
+  check_groundwash(run.groundwash);
 }
