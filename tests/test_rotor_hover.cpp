@@ -25,14 +25,25 @@ TEST_CASE("Bo105 hover OGE: trim to the weight, against BEMT, induced power fact
   const dustwake::Case base = hover_case();
   const double collective = dustwake::trim_collectives_out_of_ground_effect(base, 16.0).at(0);
 
-  // Hold the trimmed collective and average two more revolutions.
+  // Hold the trimmed collective in a fresh run and average revolutions 3 to 8: the free
+  // wake's revolution means scatter by about 1%, the size of the tolerance.
   dustwake::Case held = base;
   held.rotors[0].trim_thrust_N.reset();
   held.rotors[0].collective_deg = collective;
   dustwake::Simulation sim(held);
   const long per_rev = std::lround(sim.revolution_period() / sim.dt());
-  for (long k = 0; k < 6 * per_rev; ++k) sim.step();
-  const dustwake::RotorResult fw = sim.revolution_mean().at(0);
+  dustwake::RotorResult fw;
+  constexpr int kFirst = 3, kLast = 8;
+  for (int rev = 1; rev <= kLast; ++rev) {
+    for (long k = 0; k < per_rev; ++k) sim.step();
+    if (rev < kFirst) continue;
+    const dustwake::RotorResult m = sim.revolution_mean().at(0);
+    const double w = 1.0 / (kLast - kFirst + 1);
+    fw.thrust_N += w * m.thrust_N;
+    fw.power_W += w * m.power_W;
+    fw.CT += w * m.CT;
+    fw.induced_power_factor += w * m.induced_power_factor;
+  }
   const auto bemt = dustwake::reference::bemt_hover(base.rotors[0], base.air, collective);
   MESSAGE("trimmed collective " << collective << " deg; free wake T = " << fw.thrust_N
                                 << " N, P = " << fw.power_W << " W, CT = " << fw.CT
