@@ -73,7 +73,8 @@ void check_summary_keys(const std::string& summary) {
        {"\"rotors\"", "\"name\"", "\"thrust_N\"", "\"CT\"", "\"power_W\"", "\"induced_power_W\"",
         "\"profile_power_W\"", "\"collective_deg\"", "\"induced_power_factor\"",
         "\"trim_collective_deg\"", "\"groundwash\"", "\"max_mean_speed_mps\"",
-        "\"r_of_max_over_R\"", "\"under_hub_max_mps\"", "\"bl_thickness_m\"",
+        "\"r_of_max_over_R\"", "\"under_hub_max_mps\"", "\"azimuthal_max_radial_mps\"",
+        "\"r_of_azimuthal_max_over_R\"", "\"bl_thickness_m\"",
         "\"averaged_turns\"", "\"radial_profiles\"", "\"z_over_R_of_max\"", "\"markers\"",
         "\"sim_time_s\"", "\"wall_time_s\"", "\"steps\"", "\"rhs_evaluations\"",
         "\"interrupted\"", "\"case\"", "\"version\""})

@@ -61,6 +61,11 @@ static void check_groundwash(const dustwake::GroundwashResult& g) {
   CHECK(g.r_of_max_over_R > 1.2);
   CHECK(g.r_of_max_over_R < 2.3);
   CHECK(g.under_hub_max_mps < 0.2 * g.max_mean_speed_mps);
+  MESSAGE("azimuthal mean outwash: largest " << g.azimuthal_max_radial_mps << " m/s at r/R = "
+                                             << g.r_of_azimuthal_max_over_R);
+  // A ring mean of the radial component cannot exceed the largest speed on the grid.
+  CHECK(g.azimuthal_max_radial_mps <= g.max_mean_speed_mps);
+  CHECK(g.azimuthal_max_radial_mps > 0.5 * g.max_mean_speed_mps);
   for (const auto& p : g.profiles) {
     MESSAGE("r/R = " << p.r_over_R << ": largest |V_r| at z/R = " << p.z_over_R_of_max);
     if (p.r_over_R >= 1.5) CHECK(p.z_over_R_of_max < 0.25);  // outwash hugs the ground

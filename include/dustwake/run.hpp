@@ -71,6 +71,11 @@ struct GroundwashResult {
   double max_mean_speed_mps = 0.0;    ///< max over the grid of mean_vector_mps
   double r_of_max_over_R = 0.0;       ///< r/R of that point
   double under_hub_max_mps = 0.0;     ///< max of mean_vector_mps over r/R <= 0.2 (nan if none)
+  /// The axisymmetric outwash: the time-mean radial velocity averaged over rings of width
+  /// 0.1 R around rotor 0's axis, its largest value (m/s) and that ring's r/R. A hover's mean
+  /// flow is axisymmetric; the grid maximum above also carries the wake's wander.
+  double azimuthal_max_radial_mps = 0.0;
+  double r_of_azimuthal_max_over_R = 0.0;
 };
 
 /// One hub height of the ground-effect sweep (thrusts of rotor 0, means over the second half

@@ -142,6 +142,32 @@ class GroundwashSampler {
     ++samples_;
   }
 
+  // Ring means of the radial component of the time-mean velocity (rings 0.1 R wide).
+  void azimuthal_outwash(GroundwashResult& g) const {
+    constexpr double kRing = 0.1;
+    std::vector<double> sum, count;
+    for (const GroundwashPoint& q : g.grid) {
+      const double dx = q.x_m - hub_x_, dy = q.y_m - hub_y_, r = std::hypot(dx, dy);
+      if (r <= 0.0 || !std::isfinite(q.mean_u_mps)) continue;
+      const auto ring = static_cast<std::size_t>(q.r_over_R / kRing);
+      if (ring >= sum.size()) {
+        sum.resize(ring + 1, 0.0);
+        count.resize(ring + 1, 0.0);
+      }
+      sum[ring] += (q.mean_u_mps * dx + q.mean_v_mps * dy) / r;
+      count[ring] += 1.0;
+    }
+    g.azimuthal_max_radial_mps = g.r_of_azimuthal_max_over_R = kNaN;
+    for (std::size_t k = 0; k < sum.size(); ++k) {
+      if (count[k] < 4.0) continue;  // rings with too few grid points to be a mean
+      const double mean = sum[k] / count[k];
+      if (!(mean <= g.azimuthal_max_radial_mps)) {
+        g.azimuthal_max_radial_mps = mean;
+        g.r_of_azimuthal_max_over_R = (double(k) + 0.5) * kRing;
+      }
+    }
+  }
+
   GroundwashResult result(double thrust_N, double dt, double period) const {
     GroundwashResult g;
     g.bl_thickness_m = c_.bl_thickness_m();
@@ -169,6 +195,7 @@ class GroundwashSampler {
         g.under_hub_max_mps = q.mean_vector_mps;
       g.grid.push_back(q);
     }
+    azimuthal_outwash(g);
     for (std::size_t s = 0; s < std::size(kStations); ++s) {
       RadialProfile prof;
       prof.r_over_R = kStations[s];
