@@ -71,3 +71,19 @@ TEST_CASE("two rotors side by side: each sees the other, symmetric pair has equa
   for (int k = 0; k < 30; ++k) alone.step();
   CHECK(std::abs(loads[0].thrust_N - alone.rotor_results()[0].thrust_N) > 1e-3);  // interacts
 }
+
+TEST_CASE("the same answer for any thread count") {
+  dustwake::Case one = small_rotor("ccw"), two = small_rotor("ccw");
+  one.run.threads = 1;
+  two.run.threads = 2;
+  double thrust[2], velocity[2][3];
+  const double p[3] = {0.3, -0.4, 0.9};
+  for (int k = 0; k < 2; ++k) {
+    dustwake::Simulation sim(k == 0 ? one : two);  // sets the thread count it runs with
+    for (int s = 0; s < 30; ++s) sim.step();
+    thrust[k] = sim.rotor_results()[0].thrust_N;
+    sim.velocity(p, 1, velocity[k]);
+  }
+  CHECK(thrust[1] == thrust[0]);  // bit for bit: every point sums its segments in one order
+  for (int i = 0; i < 3; ++i) CHECK(velocity[1][i] == velocity[0][i]);
+}
