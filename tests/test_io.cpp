@@ -1,6 +1,8 @@
 // Tests of the output layer (src/io/): JSON, CSV, VTP, atomic file writes, progress.
 #include <doctest/doctest.h>
 
+#include "scratch_dir.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -26,29 +28,8 @@ using namespace dustwake::io;
 
 namespace {
 
-/// A fresh, empty directory under the system temp directory, removed again on destruction.
-struct ScratchDir {
-  fs::path path;
-  ScratchDir() {
-    std::random_device rd;
-    path = fs::temp_directory_path() /
-           ("dustwake_test_io_" + std::to_string(rd()) + "_" + std::to_string(rd()));
-    fs::create_directories(path);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    // permissions may have been taken away by a test; restore them so removal works
-    fs::permissions(path, fs::perms::owner_all, fs::perm_options::add, ec);
-    fs::remove_all(path, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-};
-
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using dustwake::testing::read_all;
+using dustwake::testing::ScratchDir;
 
 std::vector<std::string> entries(const fs::path& dir) {
   std::vector<std::string> names;
