@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "dustwake/dust_settings.hpp"
+
 namespace dustwake {
 
 using Vec3Array = std::array<double, 3>;
@@ -122,6 +124,7 @@ struct Case {
   GroundSettings ground;
   OutputSettings output;
   std::optional<GroundEffectSweep> ground_effect;
+  std::optional<DustSettings> dust;  ///< [dust]: absent = no dust
 
   /// Boundary-layer edge height: ground.bl_thickness_m or 0.05 R of the first rotor (SPEC 2).
   double bl_thickness_m() const {

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "dustwake/case.hpp"
+#include "dustwake/dust_cloud.hpp"
 #include "dustwake/simulation.hpp"
 
 namespace dustwake {
@@ -99,6 +100,51 @@ struct GroundEffectResult {
   std::vector<GroundEffectPoint> points;  ///< the heights that finished, in case order
 };
 
+/// A weighted histogram of the mobilised clusters of one size class at one time: bin k spans
+/// [k width, (k + 1) width). Weights are real grains; fractions are of the class's mobilised
+/// grains (the paper's Figs. 17 and 19).
+struct DustHistogram {
+  double time_s = 0.0;
+  int size_class = 0;
+  double bin_width = 0.0;       ///< m (heights) or m/s (speeds)
+  std::vector<double> weight;   ///< grains per bin
+  std::vector<double> fraction; ///< weight / mobilised grains of the class (0 if none)
+};
+
+/// The clusters at one time, for the .vtp snapshots.
+struct CloudSnapshot {
+  double time_s = 0.0;
+  ClusterStore clusters;
+};
+
+/// A size class with its thresholds and its state at the end of the run.
+struct DustClassResult {
+  SizeClass size_class;
+  ClassStatistics final;  ///< at the end of the main run
+  /// Mobilised fraction at each dust.output_times_s that was reached (nan if not reached).
+  std::vector<double> mobilised_fraction_at_output;
+};
+
+struct DustResult {
+  std::vector<DustClassResult> classes;
+  /// One row per step: t_s, then per class mobilised_fraction, mean_height_m, mean_speed_mps,
+  /// then total mobilised_fraction, live_clusters, ledger_relative_imbalance.
+  NumberTable history;
+  std::vector<DustHistogram> height_histograms;  ///< 0.25 m bins, at each output time
+  std::vector<DustHistogram> speed_histograms;   ///< 2 m/s bins, at each output time
+  /// Tracer paths: t_s, tracer, size_class, diameter_um, x_m, y_m, z_m, state; one row per
+  /// tracer per step while it is in the domain.
+  NumberTable trajectories;
+  std::vector<CloudSnapshot> snapshots;  ///< at each output time reached, then at the end
+  MassLedger ledger;                     ///< at the end
+  double max_relative_imbalance = 0.0;   ///< largest ledger imbalance over all steps
+  DustCounters counters;
+  double mobilised_fraction = 0.0;   ///< all classes: mobilised / initial grains, at the end
+  double first_mobilised_s = -1.0;   ///< earliest lift-off of any class, -1 if none
+  double max_speed_mps = 0.0;        ///< largest cluster speed at the end
+  std::size_t live_clusters = 0;     ///< clusters in the domain at the end (tracers included)
+};
+
 struct RunResult {
   std::vector<RotorResult> rotors;          ///< last revolution means of the main run
   std::vector<double> trim_collective_deg;  ///< per rotor, from the trim (or as given)
@@ -112,6 +158,7 @@ struct RunResult {
   long rhs_evaluations = 0;                 ///< main run
   bool interrupted = false;
   std::vector<FilamentSnapshot> wake;       ///< main run's wake at its end
+  std::optional<DustResult> dust;           ///< when the case has [dust]
 };
 
 /// Runs the case as described at the top of this file. Throws CaseError when the case

@@ -226,6 +226,37 @@ class Section {
     return out;
   }
 
+  /// An array of exactly 2 numbers (x, y), each in `each`.
+  std::array<double, 2> vec2(const std::string& key, const std::array<double, 2>& fallback,
+                             const Range& each) {
+    const toml::node* n = raw(key);
+    return n ? pair_of(key, *n, *n, each) : fallback;
+  }
+
+  /// An array of [x, y] pairs (may be empty), each number in `each`.
+  std::vector<std::array<double, 2>> vec2_list(const std::string& key, const Range& each) {
+    const toml::node* n = raw(key);
+    if (!n) return {};
+    const toml::array* arr = n->as_array();
+    if (!arr) fail(key, *n, "expected an array of [x, y] pairs");
+    std::vector<std::array<double, 2>> out;
+    for (const toml::node& e : *arr) out.push_back(pair_of(key, *n, e, each));
+    return out;
+  }
+
+  /// The tables of an array of tables ([[name]]), empty when absent.
+  std::vector<const toml::table*> table_array(const std::string& key) {
+    const toml::node* n = raw(key);
+    if (!n) return {};
+    const toml::array* arr = n->as_array();
+    const auto is_table = [](const toml::node& e) { return e.is_table(); };
+    if (!arr || !std::all_of(arr->begin(), arr->end(), is_table))
+      fail(key, *n, "expected an array of tables ([[" + full(key) + "]])");
+    std::vector<const toml::table*> out;
+    for (const toml::node& e : *arr) out.push_back(e.as_table());
+    return out;
+  }
+
   /// A sub-table, or nullptr when absent.
   const toml::table* subtable(const std::string& key) {
     const toml::node* n = raw(key);
@@ -257,6 +288,18 @@ class Section {
     if (const toml::value<double>* d = n.as_floating_point()) return d->get();
     if (const toml::value<std::int64_t>* i = n.as_integer()) return static_cast<double>(i->get());
     fail(key, n, "expected a number");
+  }
+
+  std::array<double, 2> pair_of(const std::string& key, const toml::node& whole,
+                                const toml::node& e, const Range& each) const {
+    const toml::array* arr = e.as_array();
+    if (!arr || arr->size() != 2 || !arr->get(0)->is_number() || !arr->get(1)->is_number())
+      fail(key, whole, "expected [x, y]: an array of 2 numbers");
+    std::array<double, 2> v{};
+    for (std::size_t i = 0; i < 2; ++i)
+      v[i] = checked(key, whole, *arr->get(i), to_number(key, *arr->get(i)), each,
+                     "each component must be ");
+    return v;
   }
 
   /// `whole` is the key's value (shown in messages), `part` the number checked (the same node,
@@ -398,6 +441,86 @@ GroundEffectSweep read_ground_effect(const Reporter& rep, const toml::table* tab
   return g;
 }
 
+constexpr double kMicro = 1e-6;
+const Range kDiameterUm = closed(0.1, 1e4);
+
+BedSettings read_dust_bed(const Reporter& rep, const toml::table* table) {
+  Section s(rep, table, "dust.bed.", CaseTable::dust_bed);
+  BedSettings b;
+  b.size_m = s.number("size_m", b.size_m, left_open(0, 1e4));
+  b.particles = long(s.integer("particles", b.particles, closed(0, 1e8)));
+  if (s.raw("center_m")) b.center_m = s.vec2("center_m", {0.0, 0.0}, any_finite());
+  b.weights = s.choice<BedWeights>("weights", b.weights,
+                                   {{"unit", BedWeights::unit}, {"mass", BedWeights::mass}});
+  b.depth_m = s.number("depth_m", b.depth_m, left_open(0, 100));
+  b.packing = s.number("packing", b.packing,
+                       with_note(left_open(0, 0.74), "0.74 is the densest packing of spheres"));
+  s.finish();
+  return b;
+}
+
+ExplicitCluster read_dust_cluster(const Reporter& rep, const toml::table& table,
+                                  std::size_t index, double density) {
+  Section s(rep, &table, "dust.cluster." + std::to_string(index) + ".", CaseTable::dust_cluster);
+  ExplicitCluster e;
+  const auto p = s.vec3("position_m", {0.0, 0.0, 0.0}, any_finite(),
+                        with_note(closed(0, kInf), "the ground is at z = 0"));
+  const auto v = s.vec3("velocity_mps", {0.0, 0.0, 0.0}, closed(-1000, 1000), any_finite());
+  e.position_m = {p[0], p[1], p[2]};
+  e.velocity_mps = {v[0], v[1], v[2]};
+  e.diameter_m = kMicro * s.number("diameter_um", e.diameter_m / kMicro, kDiameterUm);
+  e.density_kg_m3 = s.number("density_kg_m3", density, left_open(0, 2e4));
+  e.weight = s.number("weight", e.weight, closed(0, 1e30));
+  s.finish();
+  return e;
+}
+
+DustSettings read_dust(const Reporter& rep, const toml::table* table) {
+  Section s(rep, table, "dust.", CaseTable::dust);
+  DustSettings d;
+  const std::optional<double> diameter = s.optional_number("diameter_um", kDiameterUm);
+  const std::vector<const toml::table*> bins = s.table_array("size_bin");
+  if (diameter && !bins.empty())
+    s.fail_table("dust: set either diameter_um (one size) or [[dust.size_bin]] tables, not both");
+  if (diameter) d.bins = {SizeBin{*diameter * kMicro, 1.0}};
+  if (!bins.empty()) {
+    d.bins.clear();
+    double total = 0.0;
+    for (std::size_t i = 0; i < bins.size(); ++i) {
+      Section b(rep, bins[i], "dust.size_bin." + std::to_string(i) + ".", CaseTable::dust_size_bin);
+      SizeBin bin;
+      bin.diameter_m = kMicro * b.number("diameter_um", bin.diameter_m / kMicro, kDiameterUm);
+      bin.mass_fraction = b.number("mass_fraction", bin.mass_fraction, left_open(0, 1));
+      b.finish();
+      total += bin.mass_fraction;
+      d.bins.push_back(bin);
+    }
+    if (std::abs(total - 1.0) > 1e-9)
+      s.fail_table("dust.size_bin: the mass fractions sum to " + format_number(total) +
+                   ", they must sum to 1");
+  }
+  d.density_kg_m3 = s.number("density_kg_m3", d.density_kg_m3, left_open(0, 2e4));
+  d.drag = s.choice<DragLaw>("drag", d.drag,
+                             {{"schiller_naumann", DragLaw::schiller_naumann},
+                              {"stokes", DragLaw::stokes}});
+  d.turbulence = s.boolean("turbulence", d.turbulence);
+  d.threshold_A = s.number("threshold_A", d.threshold_A, left_open(0, 10));
+  d.cohesion_beta = s.number("cohesion_beta", d.cohesion_beta, closed(0, 1));
+  if (const toml::table* bed = s.subtable("bed")) d.bed = read_dust_bed(rep, bed);
+  const std::vector<const toml::table*> placed = s.table_array("cluster");
+  for (std::size_t i = 0; i < placed.size(); ++i)
+    d.clusters.push_back(read_dust_cluster(rep, *placed[i], i, d.density_kg_m3));
+  d.domain_half_width_m = s.optional_number("domain_half_width_m", left_open(0, 1e5));
+  d.domain_top_m = s.number("domain_top_m", d.domain_top_m, left_open(0, 1e5));
+  d.output_times_s = s.number_list("output_times_s", {}, closed(0, 3600));
+  std::sort(d.output_times_s.begin(), d.output_times_s.end());
+  d.track_points_m = s.vec2_list("track_points_m", any_finite());
+  // Without a size given, the 100 um default class exists only where something uses it.
+  if (!diameter && bins.empty() && !d.bed && d.track_points_m.empty()) d.bins.clear();
+  s.finish();
+  return d;
+}
+
 }  // namespace
 
 Case parse_case(const std::string& toml_text, const std::vector<std::string>& overrides,
@@ -436,6 +559,7 @@ Case parse_case(const std::string& toml_text, const std::vector<std::string>& ov
   c.output = read_output(rep, root.subtable("output"));
   if (const toml::table* sweep = root.subtable("ground_effect"))
     c.ground_effect = read_ground_effect(rep, sweep);
+  if (const toml::table* dust = root.subtable("dust")) c.dust = read_dust(rep, dust);
   root.finish();
   return c;
 }

@@ -21,9 +21,14 @@ std::vector<Child> children_of(CaseTable table) {
       return {{"run", CaseTable::run, false},       {"air", CaseTable::air, false},
               {"rotor", CaseTable::rotor, true},    {"wake", CaseTable::wake, false},
               {"ground", CaseTable::ground, false}, {"output", CaseTable::output, false},
-              {"ground_effect", CaseTable::ground_effect, false}};
+              {"ground_effect", CaseTable::ground_effect, false},
+              {"dust", CaseTable::dust, false}};
     case CaseTable::rotor:
       return {{"airfoil", CaseTable::airfoil, false}};
+    case CaseTable::dust:
+      return {{"bed", CaseTable::dust_bed, false},
+              {"size_bin", CaseTable::dust_size_bin, true},
+              {"cluster", CaseTable::dust_cluster, true}};
     default:
       return {};
   }
@@ -59,7 +64,7 @@ std::optional<UnknownKey> check_table(const toml::table& tbl, CaseTable kind,
 
 const std::vector<std::string>& case_table_keys(CaseTable table) {
   static const std::vector<std::string> root{"run",    "air",    "rotor",        "wake",
-                                             "ground", "output", "ground_effect"};
+                                             "ground", "output", "ground_effect", "dust"};
   static const std::vector<std::string> run{"duration_s", "seed", "threads"};
   static const std::vector<std::string> air{"density_kg_m3", "viscosity_pa_s", "gravity_mps2",
                                             "wind_mps"};
@@ -77,6 +82,16 @@ const std::vector<std::string>& case_table_keys(CaseTable table) {
   static const std::vector<std::string> output{"average_turns", "grid_extent_over_R",
                                                "grid_points", "wake_snapshot"};
   static const std::vector<std::string> ground_effect{"z_over_R", "revolutions"};
+  static const std::vector<std::string> dust{
+      "diameter_um",   "size_bin",      "density_kg_m3",       "drag",
+      "turbulence",    "threshold_A",   "cohesion_beta",       "bed",
+      "cluster",       "domain_top_m",  "domain_half_width_m", "output_times_s",
+      "track_points_m"};
+  static const std::vector<std::string> dust_bed{"size_m",  "particles", "center_m",
+                                                 "weights", "depth_m",   "packing"};
+  static const std::vector<std::string> dust_size_bin{"diameter_um", "mass_fraction"};
+  static const std::vector<std::string> dust_cluster{"position_m", "velocity_mps", "diameter_um",
+                                                     "density_kg_m3", "weight"};
   switch (table) {
     case CaseTable::root: return root;
     case CaseTable::run: return run;
@@ -87,6 +102,10 @@ const std::vector<std::string>& case_table_keys(CaseTable table) {
     case CaseTable::ground: return ground;
     case CaseTable::output: return output;
     case CaseTable::ground_effect: return ground_effect;
+    case CaseTable::dust: return dust;
+    case CaseTable::dust_bed: return dust_bed;
+    case CaseTable::dust_size_bin: return dust_size_bin;
+    case CaseTable::dust_cluster: return dust_cluster;
   }
   return root;  // unreachable: every enumerator is handled above
 }

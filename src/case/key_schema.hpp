@@ -14,7 +14,10 @@
 namespace dustwake {
 
 /// The kinds of table a case contains. `root` is the document itself.
-enum class CaseTable { root, run, air, rotor, airfoil, wake, ground, output, ground_effect };
+enum class CaseTable {
+  root, run, air, rotor, airfoil, wake, ground, output, ground_effect,
+  dust, dust_bed, dust_size_bin, dust_cluster
+};
 
 /// The keys valid directly in a table of that kind (sub-table names included).
 const std::vector<std::string>& case_table_keys(CaseTable table);

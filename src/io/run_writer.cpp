@@ -2,6 +2,7 @@
 #include "io/run_writer.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <stdexcept>
@@ -98,6 +99,112 @@ PolyData wake_polydata(const std::vector<FilamentSnapshot>& wake) {
   return pd;
 }
 
+constexpr double kMicro = 1e-6;
+
+JsonValue number_array(const std::vector<double>& v) {
+  JsonValue a = JsonValue::array();
+  for (double x : v) a.push_back(x);
+  return a;
+}
+
+JsonValue dust_json(const Case& c, const DustResult& d) {
+  JsonValue j = JsonValue::object();
+  j["mobilised_fraction"] = d.mobilised_fraction;
+  j["first_mobilised_s"] = d.first_mobilised_s;
+  j["live_clusters"] = d.live_clusters;
+  j["max_speed_mps"] = d.max_speed_mps;
+  j["entrainments"] = d.counters.entrainments;
+  j["depositions"] = d.counters.depositions;
+  j["exits"] = d.counters.exits;
+  j["output_times_s"] = number_array(c.dust->output_times_s);
+  JsonValue& classes = j["classes"] = JsonValue::array();
+  for (const DustClassResult& k : d.classes) {
+    JsonValue& e = classes.push_back(JsonValue::object());
+    e["diameter_um"] = k.size_class.diameter_m / kMicro;
+    e["density_kg_m3"] = k.size_class.density_kg_m3;
+    e["threshold_friction_velocity_mps"] = k.size_class.threshold_friction_velocity_mps;
+    e["outer_speed_needed_mps"] = k.size_class.outer_speed_needed_mps;
+    e["initial_grains"] = k.size_class.initial_weight;
+    e["mobilised_fraction"] = k.final.mobilised_fraction;
+    e["first_mobilised_s"] = k.final.first_mobilised_s;
+    e["mean_height_m"] = k.final.mean_height_m;
+    e["mean_speed_mps"] = k.final.mean_speed_mps;
+    e["max_speed_mps"] = k.final.max_speed_mps;
+    e["mobilised_fraction_at_output"] = number_array(k.mobilised_fraction_at_output);
+  }
+  JsonValue& hist = j["histograms"] = JsonValue::array();
+  for (std::size_t h = 0; h < d.height_histograms.size(); ++h) {
+    const DustHistogram& z = d.height_histograms[h];
+    const DustHistogram& v = d.speed_histograms[h];
+    JsonValue& e = hist.push_back(JsonValue::object());
+    e["time_s"] = z.time_s;
+    e["size_class"] = z.size_class;
+    e["diameter_um"] = d.classes[std::size_t(z.size_class)].size_class.diameter_m / kMicro;
+    e["height_bin_m"] = z.bin_width;
+    e["height_fraction"] = number_array(z.fraction);
+    e["speed_bin_mps"] = v.bin_width;
+    e["speed_fraction"] = number_array(v.fraction);
+  }
+  return j;
+}
+
+JsonValue ledger_json(const DustResult& d) {
+  JsonValue j = JsonValue::object();
+  j["initial_kg"] = d.ledger.initial_kg;
+  j["resting_kg"] = d.ledger.resting_kg;
+  j["mobilised_kg"] = d.ledger.mobilised_kg;
+  j["exited_kg"] = d.ledger.exited_kg;
+  j["relative_imbalance"] = d.ledger.relative_imbalance();
+  j["max_relative_imbalance"] = d.max_relative_imbalance;
+  return j;
+}
+
+std::string histogram_csv(const DustResult& d, const std::vector<DustHistogram>& hs) {
+  CsvTable csv({"time_s", "size_class", "diameter_um", "bin_low", "bin_high", "weight",
+                "fraction"});
+  for (const DustHistogram& h : hs)
+    for (std::size_t b = 0; b < h.weight.size(); ++b)
+      csv.add_row({h.time_s, double(h.size_class),
+                   d.classes[std::size_t(h.size_class)].size_class.diameter_m / kMicro,
+                   double(b) * h.bin_width, double(b + 1) * h.bin_width, h.weight[b],
+                   h.fraction[b]});
+  return csv.str();
+}
+
+// One vertex cell per cluster, with what ParaView colours a cloud by.
+PolyData cloud_polydata(const ClusterStore& s) {
+  PolyData pd;
+  DataArray weight{"weight", {}}, diameter{"diameter_um", {}}, state{"state", {}},
+      origin{"origin", {}}, speed{"speed_mps", {}}, size_class{"size_class", {}};
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    pd.points.push_back({s.x[i], s.y[i], s.z[i]});
+    pd.verts.push_back({std::int64_t(i)});
+    weight.values.push_back(s.weight[i]);
+    diameter.values.push_back(s.diameter[i] / kMicro);
+    state.values.push_back(double(static_cast<int>(s.state[i])));
+    origin.values.push_back(double(static_cast<int>(s.origin[i])));
+    speed.values.push_back(std::sqrt(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]));
+    size_class.values.push_back(double(s.size_class[i]));
+  }
+  pd.point_data = {std::move(weight), std::move(diameter), std::move(state), std::move(origin),
+                   std::move(speed), std::move(size_class)};
+  return pd;
+}
+
+void write_dust(const std::filesystem::path& dir, const DustResult& d) {
+  write_file_atomically(dir / "dust_history.csv", history_csv(d.history));
+  write_file_atomically(dir / "dust_height_histogram.csv", histogram_csv(d, d.height_histograms));
+  write_file_atomically(dir / "dust_speed_histogram.csv", histogram_csv(d, d.speed_histograms));
+  write_file_atomically(dir / "trajectories.csv", history_csv(d.trajectories));
+  for (std::size_t k = 0; k < d.snapshots.size(); ++k) {
+    const CloudSnapshot& snap = d.snapshots[k];
+    char name[64];
+    if (k + 1 == d.snapshots.size()) std::snprintf(name, sizeof name, "dust.vtp");
+    else std::snprintf(name, sizeof name, "dust_t%.3f.vtp", snap.time_s);
+    write_file_atomically(dir / name, to_vtp(cloud_polydata(snap.clusters)));
+  }
+}
+
 }  // namespace
 
 JsonValue run_summary(const Case& c, const RunResult& result) {
@@ -125,6 +232,10 @@ JsonValue run_summary(const Case& c, const RunResult& result) {
   s["case"] = c.source;
   s["version"] = DUSTWAKE_VERSION_STRING;
   if (result.ground_effect) s["ground_effect"] = ground_effect_json(*result.ground_effect);
+  if (result.dust) {
+    s["dust"] = dust_json(c, *result.dust);
+    s["ledger"] = ledger_json(*result.dust);
+  }
   return s;
 }
 
@@ -151,6 +262,7 @@ void write_run(const std::filesystem::path& dir, const Case& c, const RunResult&
   write_file_atomically(dir / "history.csv", history_csv(result.history));
   write_file_atomically(dir / "groundwash.csv", groundwash_csv(result.groundwash));
   write_file_atomically(dir / "radial_velocity.csv", radial_velocity_csv(result));
+  if (result.dust) write_dust(dir, *result.dust);
   write_file_atomically(dir / "summary.json", run_summary(c, result).dump() + "\n");
   if (c.output.wake_snapshot) {
     std::string vtp;

@@ -13,6 +13,9 @@
 #include <utility>
 #include <vector>
 
+#include "dustwake/dust_cloud.hpp"
+#include "sim/dust_recorder.hpp"
+
 namespace dustwake {
 namespace {
 
@@ -352,6 +355,17 @@ RunResult run_case(const Case& c, const RunObserver& observer) {
   std::optional<GroundwashSampler> sampler;
   if (!c.rotors.empty()) sampler.emplace(held);
   const long n = steps_to(sim, c.run.duration_s);
+  // Dust moves in the carrier's velocity at the start of each step (one-way coupling).
+  std::optional<DustCloud> dust;
+  std::optional<sim::DustRecorder> recorder;
+  const AirVelocity air = [&sim](const double* p, std::size_t count, double* v) {
+    sim.velocity(p, count, v);
+  };
+  if (held.dust) {
+    dust.emplace(held);
+    recorder.emplace(held, *dust);
+    recorder->record(*dust);
+  }
   // Averaged: the last average_turns turns, or the whole run when it is shorter.
   const long average_steps =
       std::lround(c.output.average_turns * sim.revolution_period() / sim.dt());
@@ -361,7 +375,9 @@ RunResult run_case(const Case& c, const RunObserver& observer) {
       break;
     }
     std::vector<double> row{sim.time()};
+    if (dust) dust->step(sim.dt(), air);
     sim.step();
+    if (recorder) recorder->record(*dust);
     for (const RotorResult& r : sim.rotor_results())
       row.insert(row.end(), {r.thrust_N, r.CT, r.power_W, r.induced_power_W, r.collective_deg});
     row.push_back(double(sim.markers()));
@@ -383,6 +399,7 @@ RunResult run_case(const Case& c, const RunObserver& observer) {
   res.steps = sim.steps();
   res.rhs_evaluations = sim.rhs_evaluations();
   res.wake = sim.wake_snapshot();
+  if (recorder) res.dust = recorder->finish(*dust);
 
   if (c.ground_effect && !res.interrupted)
     res.ground_effect = run_sweep(held, *c.ground_effect, tracker, res.interrupted);

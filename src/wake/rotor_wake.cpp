@@ -223,6 +223,7 @@ void RotorWake::append_segments(const double* y, double tau, field::VortexSegmen
 }
 
 void RotorWake::append_ring0(double tau, field::VortexSegments& out, bool images) const {
+  if (release_.empty()) return;  // before the first solution: no bound circulation yet
   for (int b = 0; b < g_.blades(); ++b)
     for (int j = 0; j < g_.panels(); ++j)
       append_ring0_panel(b, j, release_[b].gamma[j], tau, out, images);

@@ -1,0 +1,96 @@
+// DustCloud: the dust of a case, stepped in the carrier's velocity (SPEC 2-4; paper 4.5).
+//
+// One step t -> t + dt, with the air velocity of the carrier at t held over the step:
+//  1. resting clusters (bed, deposited) compare the friction velocity u* from the outer speed
+//     u(delta) above them with the Shao-Lu threshold u*t; above it they lift off with the
+//     vertical speed 2.8 u*t (Owen) and no horizontal speed;
+//  2. moving clusters get the flow velocity: above delta the wake's; inside the boundary layer
+//     the log law scaled from u(delta) with Teunissen's fluctuations and, vertically, the
+//     fluctuation only (the paper's point 3b);
+//  3. velocities relax exactly toward the flow (Eq. 15) and positions advance by third-order
+//     Adams-Bashforth (Eq. 16), started at first and second order;
+//  4. a path that crosses z = 0 comes to rest there (deposited); a cluster that leaves the
+//     domain box is removed and its mass counted as exited.
+// Results do not depend on the thread count: random numbers are drawn in slot order from one
+// seeded stream, and every cluster's update reads only its own data.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "dustwake/case.hpp"
+#include "dustwake/cluster_store.hpp"
+
+namespace dustwake {
+
+/// Air velocity at n points (3 n doubles in, 3 n out, m/s): wind plus everything induced.
+using AirVelocity = std::function<void(const double* points, std::size_t n, double* velocity)>;
+
+/// One size class: grains of one diameter and density.
+struct SizeClass {
+  double diameter_m = 0.0;
+  double density_kg_m3 = 0.0;
+  double threshold_friction_velocity_mps = 0.0;  ///< u*t, paper Eq. 5
+  double outer_speed_needed_mps = 0.0;           ///< u(delta) at which u* = u*t
+  double initial_weight = 0.0;                   ///< grains at t = 0
+};
+
+/// Weighted statistics of one size class now.
+struct ClassStatistics {
+  double mobilised_weight = 0.0;    ///< grains in the boundary layer or airborne
+  double mobilised_fraction = 0.0;  ///< mobilised / initial grains of the class
+  double mean_height_m = 0.0;       ///< weighted mean z of the mobilised (0 if none)
+  double mean_speed_mps = 0.0;      ///< weighted mean |V| of the mobilised (0 if none)
+  double max_speed_mps = 0.0;
+  double first_mobilised_s = -1.0;  ///< time of the first lift-off, -1 if none yet
+};
+
+/// Where the mass is (kg), SPEC 6: what rests on the ground, what moves, what left.
+struct MassLedger {
+  double initial_kg = 0.0;
+  double resting_kg = 0.0;    ///< bed and deposited
+  double mobilised_kg = 0.0;  ///< boundary layer and airborne
+  double exited_kg = 0.0;
+  /// |resting + mobilised + exited - initial| / initial (0 for a massless cloud)
+  double relative_imbalance() const;
+};
+
+/// Counts of what happened, over the whole run.
+struct DustCounters {
+  long entrainments = 0;  ///< lift-offs from rest
+  long depositions = 0;   ///< paths that reached the ground and stopped
+  long exits = 0;         ///< clusters that left the domain
+};
+
+class DustCloud {
+ public:
+  /// Builds the clusters of c.dust (which must be set): the bed, the placed clusters and the
+  /// tracers at dust.track_points_m, at time 0. Throws CaseError for an impossible layout.
+  explicit DustCloud(const Case& c);
+  ~DustCloud();
+  DustCloud(const DustCloud&) = delete;
+  DustCloud& operator=(const DustCloud&) = delete;
+
+  /// Advances every cluster by dt (s, > 0) in the air velocity `air` of the carrier at time().
+  void step(double dt, const AirVelocity& air);
+  double time() const;
+
+  const ClusterStore& clusters() const;
+  const std::vector<SizeClass>& size_classes() const;
+  std::vector<ClassStatistics> statistics() const;
+  MassLedger ledger() const;
+  const DustCounters& counters() const;
+  double bl_thickness_m() const;
+  /// Slots 0 .. tracers()-1 of clusters() that are still present are the tracers, in the order
+  /// of track point then size class; tracer_ids() lists the ids of all that were placed.
+  const std::vector<std::uint64_t>& tracer_ids() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace dustwake

@@ -1,0 +1,135 @@
+// DustRecorder: histories, histograms, tracer paths, snapshots and the ledger of a run's dust.
+#include "sim/dust_recorder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace dustwake::sim {
+namespace {
+
+constexpr double kHeightBin = 0.25;  // m, the paper's Fig. 17
+constexpr double kSpeedBin = 2.0;    // m/s, the paper's Fig. 19
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A step's end counts as an output time when it is within this fraction of a step of it.
+constexpr double kTimeSlack = 1e-6;
+
+void add_to_bin(std::vector<double>& bins, double value, double width, double w) {
+  const auto k = static_cast<std::size_t>(std::max(0.0, std::floor(value / width)));
+  if (k >= bins.size()) bins.resize(k + 1, 0.0);
+  bins[k] += w;
+}
+
+}  // namespace
+
+void mobilised_histograms(const DustCloud& cloud, double t, std::vector<DustHistogram>& heights,
+                          std::vector<DustHistogram>& speeds) {
+  const ClusterStore& s = cloud.clusters();
+  const std::size_t classes = cloud.size_classes().size();
+  std::vector<DustHistogram> h(classes), v(classes);
+  std::vector<double> total(classes, 0.0);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (!is_mobilised(s.state[i])) continue;
+    const auto k = std::size_t(s.size_class[i]);
+    const double speed = std::sqrt(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
+    add_to_bin(h[k].weight, s.z[i], kHeightBin, s.weight[i]);
+    add_to_bin(v[k].weight, speed, kSpeedBin, s.weight[i]);
+    total[k] += s.weight[i];
+  }
+  for (std::size_t k = 0; k < classes; ++k) {
+    for (auto* hist : {&h[k], &v[k]}) {
+      hist->time_s = t;
+      hist->size_class = int(k);
+      for (double w : hist->weight) hist->fraction.push_back(total[k] > 0.0 ? w / total[k] : 0.0);
+    }
+    h[k].bin_width = kHeightBin;
+    v[k].bin_width = kSpeedBin;
+    heights.push_back(std::move(h[k]));
+    speeds.push_back(std::move(v[k]));
+  }
+}
+
+DustRecorder::DustRecorder(const Case& c, const DustCloud& cloud) : c_(c) {
+  r_.history.columns.push_back("t_s");
+  for (std::size_t k = 0; k < cloud.size_classes().size(); ++k)
+    for (const char* q : {"mobilised_fraction", "mean_height_m", "mean_speed_mps"})
+      r_.history.columns.push_back("class" + std::to_string(k) + "_" + q);
+  for (const char* q : {"mobilised_fraction", "live_clusters", "ledger_relative_imbalance"})
+    r_.history.columns.push_back(q);
+  r_.trajectories.columns = {"t_s", "tracer", "size_class", "diameter_um",
+                             "x_m", "y_m", "z_m",    "state"};
+  for (const SizeClass& k : cloud.size_classes()) {
+    DustClassResult cr;
+    cr.size_class = k;
+    cr.mobilised_fraction_at_output.assign(c.dust->output_times_s.size(), kNaN);
+    r_.classes.push_back(cr);
+  }
+}
+
+void DustRecorder::record(const DustCloud& cloud) {
+  const double t = cloud.time();
+  const std::vector<ClassStatistics> st = cloud.statistics();
+  std::vector<double> row{t};
+  double mobilised = 0.0, initial = 0.0;
+  for (std::size_t k = 0; k < st.size(); ++k) {
+    row.insert(row.end(), {st[k].mobilised_fraction, st[k].mean_height_m, st[k].mean_speed_mps});
+    mobilised += st[k].mobilised_weight;
+    initial += cloud.size_classes()[k].initial_weight;
+  }
+  const double imbalance = cloud.ledger().relative_imbalance();
+  r_.max_relative_imbalance = std::max(r_.max_relative_imbalance, imbalance);
+  row.insert(row.end(), {initial > 0.0 ? mobilised / initial : 0.0,
+                         double(cloud.clusters().size()), imbalance});
+  r_.history.rows.push_back(std::move(row));
+
+  // Tracers are the first slots that are still present (compaction keeps the order).
+  const ClusterStore& s = cloud.clusters();
+  const auto& ids = cloud.tracer_ids();
+  std::size_t slot = 0;
+  for (std::size_t tr = 0; tr < ids.size() && slot < s.size(); ++tr) {
+    if (s.id[slot] != ids[tr]) continue;  // this tracer has left the domain
+    r_.trajectories.rows.push_back({t, double(tr), double(s.size_class[slot]),
+                                    s.diameter[slot] * 1e6, s.x[slot], s.y[slot], s.z[slot],
+                                    double(static_cast<int>(s.state[slot]))});
+    ++slot;
+  }
+
+  const auto& times = c_.dust->output_times_s;
+  const double dt_slack = kTimeSlack * std::max(1.0, t);
+  while (next_output_ < times.size() && times[next_output_] <= t + dt_slack) {
+    for (std::size_t k = 0; k < st.size(); ++k)
+      r_.classes[k].mobilised_fraction_at_output[next_output_] = st[k].mobilised_fraction;
+    add_histograms(cloud);
+    r_.snapshots.push_back({t, cloud.clusters()});
+    ++next_output_;
+  }
+}
+
+void DustRecorder::add_histograms(const DustCloud& cloud) {
+  mobilised_histograms(cloud, cloud.time(), r_.height_histograms, r_.speed_histograms);
+}
+
+DustResult DustRecorder::finish(const DustCloud& cloud) {
+  const std::vector<ClassStatistics> st = cloud.statistics();
+  double mobilised = 0.0, initial = 0.0;
+  r_.first_mobilised_s = -1.0;
+  for (std::size_t k = 0; k < st.size(); ++k) {
+    r_.classes[k].final = st[k];
+    mobilised += st[k].mobilised_weight;
+    initial += cloud.size_classes()[k].initial_weight;
+    r_.max_speed_mps = std::max(r_.max_speed_mps, st[k].max_speed_mps);
+    if (st[k].first_mobilised_s >= 0.0 &&
+        (r_.first_mobilised_s < 0.0 || st[k].first_mobilised_s < r_.first_mobilised_s))
+      r_.first_mobilised_s = st[k].first_mobilised_s;
+  }
+  r_.mobilised_fraction = initial > 0.0 ? mobilised / initial : 0.0;
+  r_.ledger = cloud.ledger();
+  r_.counters = cloud.counters();
+  r_.live_clusters = cloud.clusters().size();
+  if (r_.snapshots.empty() || r_.snapshots.back().time_s != cloud.time())
+    r_.snapshots.push_back({cloud.time(), cloud.clusters()});
+  return std::move(r_);
+}
+
+}  // namespace dustwake::sim

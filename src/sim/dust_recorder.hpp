@@ -1,0 +1,34 @@
+// DustRecorder: what a run keeps of its dust, step by step (histories, histograms at the
+// output times, tracer paths, snapshots, the ledger check). Fills a DustResult.
+#pragma once
+
+#include <cstddef>
+
+#include "dustwake/case.hpp"
+#include "dustwake/dust_cloud.hpp"
+#include "dustwake/run.hpp"
+
+namespace dustwake::sim {
+
+class DustRecorder {
+ public:
+  DustRecorder(const Case& c, const DustCloud& cloud);
+  /// Records the cloud after a step (call once per step, and once before the first).
+  void record(const DustCloud& cloud);
+  /// The result at the end: final statistics and a last snapshot.
+  DustResult finish(const DustCloud& cloud);
+
+ private:
+  void add_histograms(const DustCloud& cloud);
+
+  const Case& c_;
+  DustResult r_;
+  std::size_t next_output_ = 0;
+};
+
+/// The weighted histograms of the mobilised clusters of each class (heights in 0.25 m bins,
+/// speeds in 2 m/s bins), appended to `heights` and `speeds` with time `t`.
+void mobilised_histograms(const DustCloud& cloud, double t, std::vector<DustHistogram>& heights,
+                          std::vector<DustHistogram>& speeds);
+
+}  // namespace dustwake::sim
