@@ -121,7 +121,7 @@ TEST_CASE("dust deposition: a falling cluster stops at z = 0 where its step cros
   }
 }
 
-TEST_CASE("dust exits: a cluster carried past the domain leaves, its mass counted as exited") {
+TEST_CASE("dust exits: a cluster carried past the domain leaves and its mass is counted as exited") {
   const double dt = 0.1;
   const double d_moving = 50e-6, w_moving = 1e6, d_resting = 1e-6, w_resting = 3.0;
   SUBCASE("past dust.domain_half_width_m, sideways") {
@@ -169,7 +169,7 @@ TEST_CASE("dust exits: a cluster carried past the domain leaves, its mass counte
   }
 }
 
-TEST_CASE("dust bed: mass weights give rho_p x packing x depth x L^2, split by the bins' mass fractions") {
+TEST_CASE("dust bed: mass weights give rho_p x packing x depth x L^2 split by the bins' mass fractions") {
   const double L = 2.0, depth = 0.1, packing = 0.5;
   const double bed_mass = kRhoP * packing * depth * L * L;  // 530 kg
   const long N = 100;
@@ -276,7 +276,7 @@ bool same_clouds(const DustCloud& a, const DustCloud& b) {
 
 }  // namespace
 
-TEST_CASE("dust reproducibility: same seed bit-identical, with one or two threads; the seed drives the turbulence") {
+TEST_CASE("dust reproducibility: bit-identical for one seed with one or two threads and the seed drives the turbulence") {
   const int steps = 80;
   const std::string with_bed = small_cloud(7, true, true);
   const auto first = run_small_cloud(with_bed, steps);
@@ -325,7 +325,7 @@ void check_error(const std::string& text, std::initializer_list<std::string> par
 
 }  // namespace
 
-TEST_CASE("dust case errors: ranges, exclusive keys, mass fractions and misspelt keys") {
+TEST_CASE("dust case errors: ranges and exclusive keys and mass fractions and misspelt keys") {
   check_error("[dust]\ndiameter_um = 0\n", {"dust.diameter_um", "0.1", "10000"});
   check_error("[dust]\ndiameter_um = 2e4\n", {"dust.diameter_um", "0.1", "10000"});
   check_error("[dust]\n[[dust.cluster]]\ndiameter_um = 0.05\n", {"dust.cluster.0.diameter_um", "0.1"});

@@ -137,7 +137,7 @@ double norm3(const std::array<double, 3>& a) { return std::sqrt(a[0] * a[0] + a[
 
 }  // namespace
 
-TEST_CASE("dust position update: with the velocity at step starts exactly W(t_n), the particle follows W") {
+TEST_CASE("dust position update: the velocity at each step start is exactly the prescribed W(t_n)") {
   // Guard for the construction of follow_history: the velocity after each step is W(t_{n+1}).
   const auto w = [](double t) { return std::array<double, 3>{std::cos(t), 0.5 * std::cos(2 * t), 0.2}; };
   const double dt = 0.05;
@@ -158,7 +158,7 @@ TEST_CASE("dust position update: with the velocity at step starts exactly W(t_n)
   }
 }
 
-TEST_CASE("dust position update: Euler, AB2, then AB3 steps; AB3 exact for a quadratic velocity history") {
+TEST_CASE("dust position update: Euler then AB2 then AB3 steps with AB3 exact for a quadratic velocity history") {
   // W(t) = a + b t + c t^2 per component: AB3 integrates a quadratic exactly, so from the third
   // step on each displacement equals the exact integral of W over the step.
   const std::array<double, 3> a{0.3, -1.0, 0.25}, b{2.0, 0.5, -0.4}, c{-1.5, 0.75, 0.1};
@@ -224,7 +224,7 @@ TEST_CASE("dust position update: with W'(0) != 0 the Euler start limits the glob
   CHECK(order == doctest::Approx(2.0).epsilon(0.05));
 }
 
-TEST_CASE("dust thresholds: Shao-Lu u*t and u(delta) needed at 1, 10, 100, 1000 um against SPEC 2") {
+TEST_CASE("dust thresholds: Shao-Lu u*t and u(delta) needed at 1 10 100 1000 um against SPEC 2") {
   struct Row {
     double d_um, needed, half_digit;
   };
@@ -253,7 +253,7 @@ TEST_CASE("dust thresholds: Shao-Lu u*t and u(delta) needed at 1, 10, 100, 1000 
   }
 }
 
-TEST_CASE("dust thresholds: u*t is smallest, 0.237 m/s, at d = sqrt(beta / (rho_p g)) = 107 um") {
+TEST_CASE("dust thresholds: u*t is smallest (0.237 m/s) at d = sqrt(beta / (rho_p g)) = 107 um") {
   // Golden-section search on ln d over [10 um, 1 mm]; u*t is unimodal there.
   double lo = std::log(10e-6), hi = std::log(1e-3);
   const double phi = (std::sqrt(5.0) - 1.0) / 2.0;
@@ -372,7 +372,7 @@ std::unique_ptr<DustCloud> clusters_at(double z, int n, bool turbulence) {
 
 }  // namespace
 
-TEST_CASE("dust turbulence: zeta T Vbar below delta, zeta truncated normal; none above delta or when off") {
+TEST_CASE("dust turbulence: zeta T Vbar below delta with zeta truncated normal and none above delta or when off") {
   const double var_trunc = truncated_normal_variance();
   CHECK(var_trunc == doctest::Approx(0.29112).epsilon(1e-4));
   const double d = 10e-6, kr = d / 30.0, U = 12.0, dt = 0.5, z = 0.1;
