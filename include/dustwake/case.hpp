@@ -107,6 +107,9 @@ struct OutputSettings {
   double grid_extent_over_R = 3.0;  ///< output.grid_extent_over_R: grid half-width/R, (0, 100]
   int grid_points = 61;           ///< output.grid_points: ground grid points per side, [3, 1001]
   bool wake_snapshot = true;      ///< output.wake_snapshot: write wake.vtp at the end
+  /// output.spec_table: write spec_8_2.md, the paper's direct-entrainment statements (SPEC
+  /// 8.2) beside this run's numbers (for the Bo105 reference case with dust)
+  bool spec_table = false;
 };
 
 /// [ground_effect]: run the case at each hub height (and out of ground effect) and compare.

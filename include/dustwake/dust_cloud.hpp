@@ -46,6 +46,9 @@ struct ClassStatistics {
   double mean_speed_mps = 0.0;      ///< weighted mean |V| of the mobilised (0 if none)
   double max_speed_mps = 0.0;
   double first_mobilised_s = -1.0;  ///< time of the first lift-off, -1 if none yet
+  /// Smallest horizontal distance from the bed centre (by default under rotor 0's hub) at
+  /// which a cluster of the class has lifted off, m; -1 if none has.
+  double closest_lift_off_m = -1.0;
 };
 
 /// Where the mass is (kg), SPEC 6: what rests on the ground, what moves, what left.

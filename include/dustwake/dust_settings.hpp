@@ -38,7 +38,8 @@ struct BedSettings {
 struct ExplicitCluster {
   std::array<double, 3> position_m{0.0, 0.0, 0.0};  ///< position_m, z >= 0
   std::array<double, 3> velocity_mps{0.0, 0.0, 0.0};  ///< velocity_mps, each |.| <= 1000
-  double diameter_m = 100e-6;  ///< diameter_um (um in the file), [0.1, 1e4] um
+  /// diameter_um (um in the file), [0.1, 1e4] um; default dust.diameter_um, else 100 um
+  double diameter_m = 100e-6;
   double density_kg_m3 = 2650.0;  ///< density_kg_m3, default dust.density_kg_m3
   double weight = 1.0;            ///< weight: real grains it stands for, [0, 1e30]
 };

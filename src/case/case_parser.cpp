@@ -428,6 +428,7 @@ OutputSettings read_output(const Reporter& rep, const toml::table* table) {
   o.grid_extent_over_R = s.number("grid_extent_over_R", o.grid_extent_over_R, left_open(0, 100));
   o.grid_points = static_cast<int>(s.integer("grid_points", o.grid_points, closed(3, 1001)));
   o.wake_snapshot = s.boolean("wake_snapshot", o.wake_snapshot);
+  o.spec_table = s.boolean("spec_table", o.spec_table);
   s.finish();
   return o;
 }
@@ -460,7 +461,7 @@ BedSettings read_dust_bed(const Reporter& rep, const toml::table* table) {
 }
 
 ExplicitCluster read_dust_cluster(const Reporter& rep, const toml::table& table,
-                                  std::size_t index, double density) {
+                                  std::size_t index, double diameter, double density) {
   Section s(rep, &table, "dust.cluster." + std::to_string(index) + ".", CaseTable::dust_cluster);
   ExplicitCluster e;
   const auto p = s.vec3("position_m", {0.0, 0.0, 0.0}, any_finite(),
@@ -468,7 +469,7 @@ ExplicitCluster read_dust_cluster(const Reporter& rep, const toml::table& table,
   const auto v = s.vec3("velocity_mps", {0.0, 0.0, 0.0}, closed(-1000, 1000), any_finite());
   e.position_m = {p[0], p[1], p[2]};
   e.velocity_mps = {v[0], v[1], v[2]};
-  e.diameter_m = kMicro * s.number("diameter_um", e.diameter_m / kMicro, kDiameterUm);
+  e.diameter_m = kMicro * s.number("diameter_um", diameter / kMicro, kDiameterUm);
   e.density_kg_m3 = s.number("density_kg_m3", density, left_open(0, 2e4));
   e.weight = s.number("weight", e.weight, closed(0, 1e30));
   s.finish();
@@ -509,7 +510,9 @@ DustSettings read_dust(const Reporter& rep, const toml::table* table) {
   if (const toml::table* bed = s.subtable("bed")) d.bed = read_dust_bed(rep, bed);
   const std::vector<const toml::table*> placed = s.table_array("cluster");
   for (std::size_t i = 0; i < placed.size(); ++i)
-    d.clusters.push_back(read_dust_cluster(rep, *placed[i], i, d.density_kg_m3));
+    d.clusters.push_back(read_dust_cluster(rep, *placed[i], i,
+                                           diameter ? *diameter * kMicro : SizeBin{}.diameter_m,
+                                           d.density_kg_m3));
   d.domain_half_width_m = s.optional_number("domain_half_width_m", left_open(0, 1e5));
   d.domain_top_m = s.number("domain_top_m", d.domain_top_m, left_open(0, 1e5));
   d.output_times_s = s.number_list("output_times_s", {}, closed(0, 3600));

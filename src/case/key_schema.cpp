@@ -80,7 +80,8 @@ const std::vector<std::string>& case_table_keys(CaseTable table) {
                                              "atol_m", "start", "near_wake_deg"};
   static const std::vector<std::string> ground{"images", "bl_thickness_m"};
   static const std::vector<std::string> output{"average_turns", "grid_extent_over_R",
-                                               "grid_points", "wake_snapshot"};
+                                               "grid_points", "wake_snapshot",
+                                               "spec_table"};
   static const std::vector<std::string> ground_effect{"z_over_R", "revolutions"};
   static const std::vector<std::string> dust{
       "diameter_um",   "size_bin",      "density_kg_m3",       "drag",

@@ -30,6 +30,7 @@ struct DustCloud::Impl {
   double exited_kg = 0.0;
   double initial_kg = 0.0;
   std::vector<double> first_mobilised;  // per class, -1 until the first lift-off
+  std::vector<double> closest_lift_off;  // per class, m, -1 until the first lift-off
   boost::random::mt19937_64 turbulence_rng;
   boost::random::normal_distribution<double> normal{0.0, 1.0};
 
@@ -37,6 +38,7 @@ struct DustCloud::Impl {
       : c(cs), cloud(dust::lay_out_cloud(cs)), delta(cs.bl_thickness_m()),
         turbulence_rng(dust::stream_seed(cs.run.seed, dust::RandomStream::turbulence)) {
     first_mobilised.assign(cloud.classes.size(), -1.0);
+    closest_lift_off.assign(cloud.classes.size(), -1.0);
     for (std::size_t i = 0; i < cloud.store.size(); ++i) initial_kg += cloud.store.mass(i);
   }
 
@@ -222,6 +224,10 @@ void DustCloud::step(double dt, const AirVelocity& air) {
       if (s.origin[i] == ClusterOrigin::bed) s.origin[i] = ClusterOrigin::entrained;
       double& first = m.first_mobilised[std::size_t(s.size_class[i])];
       if (first < 0.0) first = m.t;
+      // Lift-off leaves x and y unchanged in its step (no horizontal speed yet).
+      const double r = std::hypot(s.x[i] - m.cloud.centre[0], s.y[i] - m.cloud.centre[1]);
+      double& closest = m.closest_lift_off[std::size_t(s.size_class[i])];
+      if (closest < 0.0 || r < closest) closest = r;
     }
     if (outcome[i] & deposited) ++m.counters.depositions;
     if (outcome[i] & exited) {
@@ -257,6 +263,7 @@ std::vector<ClassStatistics> DustCloud::statistics() const {
     const double initial = m.cloud.classes[k].initial_weight;
     st.mobilised_fraction = initial > 0.0 ? st.mobilised_weight / initial : 0.0;
     st.first_mobilised_s = m.first_mobilised[k];
+    st.closest_lift_off_m = m.closest_lift_off[k];
   }
   return out;
 }

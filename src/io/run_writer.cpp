@@ -11,6 +11,7 @@
 #include "dustwake/version.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_writer.hpp"
+#include "io/spec_table.hpp"
 #include "io/vtp_writer.hpp"
 
 namespace dustwake::io {
@@ -127,6 +128,7 @@ JsonValue dust_json(const Case& c, const DustResult& d) {
     e["initial_grains"] = k.size_class.initial_weight;
     e["mobilised_fraction"] = k.final.mobilised_fraction;
     e["first_mobilised_s"] = k.final.first_mobilised_s;
+    e["closest_lift_off_m"] = k.final.closest_lift_off_m;
     e["mean_height_m"] = k.final.mean_height_m;
     e["mean_speed_mps"] = k.final.mean_speed_mps;
     e["max_speed_mps"] = k.final.max_speed_mps;
@@ -263,6 +265,9 @@ void write_run(const std::filesystem::path& dir, const Case& c, const RunResult&
   write_file_atomically(dir / "groundwash.csv", groundwash_csv(result.groundwash));
   write_file_atomically(dir / "radial_velocity.csv", radial_velocity_csv(result));
   if (result.dust) write_dust(dir, *result.dust);
+  if (result.dust && c.output.spec_table)
+    write_file_atomically(dir / "spec_8_2.md",
+                          spec_table_markdown(c, direct_entrainment_statements(c, *result.dust)));
   write_file_atomically(dir / "summary.json", run_summary(c, result).dump() + "\n");
   if (c.output.wake_snapshot) {
     std::string vtp;

@@ -1,0 +1,270 @@
+// direct_entrainment_statements(): SPEC 8.2's mobilisation, height and speed statements judged
+// on one run. Tolerances where the paper gives only "about" are stated in each row.
+#include "io/spec_table.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace dustwake::io {
+namespace {
+
+constexpr double kMicro = 1e-6;
+const double kPaperOrder[] = {100, 50, 500, 1000, 10};  // um, first mobilised first (Fig. 20)
+
+std::string percent(double f) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f%%", 100.0 * f);
+  return b;
+}
+
+std::string number(double x, const char* unit) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.3g %s", x, unit);
+  return b;
+}
+
+std::string diameter_name(double d_m) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g um", d_m / kMicro);
+  return b;
+}
+
+class Judge {
+ public:
+  Judge(const Case& c, const DustResult& d) : c_(c), d_(d) {}
+
+  /// The class of diameter `um` micrometres, or -1.
+  int cls(double um) const {
+    for (std::size_t k = 0; k < d_.classes.size(); ++k)
+      if (std::abs(d_.classes[k].size_class.diameter_m - um * kMicro) <= 1e-6 * um * kMicro)
+        return int(k);
+    return -1;
+  }
+
+  /// History value `column` of class k in the row nearest time t; nan if the run is shorter.
+  double history(int k, const std::string& column, double t) const {
+    const NumberTable& h = d_.history;
+    const auto col = std::find(h.columns.begin(), h.columns.end(),
+                               "class" + std::to_string(k) + "_" + column);
+    if (col == h.columns.end() || h.rows.empty()) return NAN;
+    const std::size_t j = std::size_t(col - h.columns.begin());
+    const std::vector<double>* best = nullptr;
+    for (const auto& row : h.rows)
+      if (!best || std::abs(row[0] - t) < std::abs((*best)[0] - t)) best = &row;
+    const double step = h.rows.size() > 1 ? h.rows[1][0] - h.rows[0][0] : 0.0;
+    if (std::abs((*best)[0] - t) > step) return NAN;  // the run did not reach t
+    return (*best)[j];
+  }
+
+  /// The histogram of class k at time t, or nullptr.
+  const DustHistogram* histogram(const std::vector<DustHistogram>& hs, int k, double t) const {
+    const double step = d_.history.rows.size() > 1
+                            ? d_.history.rows[1][0] - d_.history.rows[0][0] : 1e-6;
+    for (const DustHistogram& h : hs)
+      if (h.size_class == k && std::abs(h.time_s - t) <= step) return &h;
+    return nullptr;
+  }
+
+  /// Fraction of the class's mobilised grains in bins within [lo, hi).
+  static double band(const DustHistogram& h, double lo, double hi) {
+    double f = 0.0;
+    for (std::size_t b = 0; b < h.fraction.size(); ++b) {
+      const double a = double(b) * h.bin_width, e = a + h.bin_width;
+      if (a >= lo - 1e-9 && e <= hi + 1e-9) f += h.fraction[b];
+    }
+    return f;
+  }
+
+  double radius() const { return c_.rotors.empty() ? NAN : c_.rotors.front().radius_m; }
+  const DustResult& dust() const { return d_; }
+
+ private:
+  const Case& c_;
+  const DustResult& d_;
+};
+
+const char* verdict(bool ok) { return ok ? "pass" : "miss"; }
+
+}  // namespace
+
+std::vector<SpecStatement> direct_entrainment_statements(const Case& c, const DustResult& d) {
+  const Judge j(c, d);
+  std::vector<SpecStatement> rows;
+  const auto na = [&rows](std::string s, std::string paper) {
+    rows.push_back({std::move(s), std::move(paper), "not in this run", "n/a"});
+  };
+
+  // Mobilisation (Figs. 14, 16).
+  if (const int k = j.cls(1); k >= 0) {
+    const double f2 = j.history(k, "mobilised_fraction", 2.0);
+    const double f3 = j.history(k, "mobilised_fraction", 3.0);
+    const bool have = std::isfinite(f2) && std::isfinite(f3);
+    rows.push_back({"1 um: nothing mobilised at 2 s and 3 s", "0",
+                    have ? percent(f2) + ", " + percent(f3) : "run shorter than 3 s",
+                    have ? verdict(f2 == 0.0 && f3 == 0.0) : "n/a"});
+  } else {
+    na("1 um: nothing mobilised at 2 s and 3 s", "0");
+  }
+  if (const int k = j.cls(10); k >= 0) {
+    const double f3 = j.history(k, "mobilised_fraction", 3.0);
+    const double closest = d.classes[std::size_t(k)].final.closest_lift_off_m;
+    const double rmin = closest >= 0.0 ? closest / j.radius() : NAN;
+    std::ostringstream ours;
+    ours << percent(f3) << " mobilised; closest lift-off at r/R = " << rmin;
+    rows.push_back({"10 um: lifted and suspended, except under the hub (none within 0.25 R)",
+                    "lifted; none under the hub", ours.str(),
+                    verdict(f3 > 0.0 && rmin > 0.25)});
+  } else {
+    na("10 um: lifted and suspended, except under the hub (none within 0.25 R)",
+       "lifted; none under the hub");
+  }
+  for (double t : {2.0, 3.0}) {
+    int best = -1;
+    double best_f = -1.0;
+    bool complete = true;
+    for (std::size_t k = 0; k < d.classes.size(); ++k) {
+      const double f = j.history(int(k), "mobilised_fraction", t);
+      if (!std::isfinite(f)) complete = false;
+      if (f > best_f) {
+        best_f = f;
+        best = int(k);
+      }
+    }
+    const std::string what = "100 um: the largest mobilised fraction at " + number(t, "s");
+    if (j.cls(100) < 0 || !complete || d.classes.size() < 2) {
+      na(what, "100 um");
+      continue;
+    }
+    rows.push_back({what, "100 um",
+                    diameter_name(d.classes[std::size_t(best)].size_class.diameter_m) + " (" +
+                        percent(best_f) + ")",
+                    verdict(best == j.cls(100))});
+  }
+
+  // First mobilisation order (Fig. 20).
+  {
+    std::vector<std::pair<double, double>> firsts;  // (time, um) of the paper's five
+    bool all = true;
+    for (double um : kPaperOrder) {
+      const int k = j.cls(um);
+      if (k < 0) {
+        all = false;
+        break;
+      }
+      const double t = d.classes[std::size_t(k)].final.first_mobilised_s;
+      firsts.push_back({t < 0.0 ? INFINITY : t, um});
+    }
+    const std::string what = "First mobilised in the order 100, 50, 500, 1000, 10 um";
+    if (!all) {
+      na(what, "100, 50, 500, 1000, 10");
+    } else {
+      std::stable_sort(firsts.begin(), firsts.end());
+      std::ostringstream ours;
+      bool same = true;
+      for (std::size_t i = 0; i < firsts.size(); ++i) {
+        ours << (i ? ", " : "") << firsts[i].second;
+        if (std::isfinite(firsts[i].first)) ours << " (" << firsts[i].first << " s)";
+        else ours << " (never)";
+        same = same && firsts[i].second == kPaperOrder[i] &&
+               (i == 0 || firsts[i].first > firsts[i - 1].first);
+      }
+      rows.push_back({what, "100, 50, 500, 1000, 10", ours.str(), verdict(same)});
+    }
+  }
+
+  // Heights at 3 s (Figs. 17, 18).
+  {
+    std::ostringstream ours;
+    bool falling = true, any = false;
+    double previous = INFINITY;
+    for (double um : {10.0, 50.0, 100.0, 500.0, 1000.0}) {
+      const int k = j.cls(um);
+      if (k < 0) continue;
+      const double h = j.history(k, "mean_height_m", 3.0);
+      ours << (any ? ", " : "") << um << " um: " << number(h, "m");
+      falling = falling && h < previous;
+      previous = h;
+      any = true;
+    }
+    if (any) rows.push_back({"Larger particles stay lower (mean height of the mobilised at 3 s "
+                             "falls with diameter from 10 um up)",
+                             "falls", ours.str(), verdict(falling)});
+    else na("Larger particles stay lower at 3 s", "falls");
+  }
+  struct Band {
+    double um, lo, hi;
+    const char* what;
+    const char* paper;
+    double target;  // the paper's fraction
+    int rule;       // 0: below target, 1: within a factor 3, 2: at least target
+  };
+  const Band heights[] = {
+      {10, 3.0, 4.0, "10 um between 3 and 4 m at 3 s (under 5%)", "< 5%", 0.05, 0},
+      {10, 4.5, 5.0, "10 um between 4.5 and 5 m at 3 s (0.55%; pass within a factor 3)",
+       "0.55%", 0.0055, 1},
+      {100, 0.0, 0.5, "100 um concentrated within 0.5 m at 3 s (pass: at least 75%)",
+       "concentrated", 0.75, 2},
+      {1000, 0.0, 0.25, "1000 um within 0.25 m at 3 s (pass: at least 90%)", "within 0.25 m",
+       0.90, 2},
+  };
+  for (const Band& b : heights) {
+    const int k = j.cls(b.um);
+    const DustHistogram* h = k >= 0 ? j.histogram(d.height_histograms, k, 3.0) : nullptr;
+    if (!h) {
+      na(b.what, b.paper);
+      continue;
+    }
+    const double f = Judge::band(*h, b.lo, b.hi);
+    const bool ok = b.rule == 0   ? f < b.target
+                    : b.rule == 1 ? f > b.target / 3.0 && f < 3.0 * b.target
+                                  : f >= b.target;
+    rows.push_back({b.what, b.paper, percent(f), verdict(ok)});
+  }
+
+  // Speeds at 3 s (Fig. 19): "about" read as within 10 percentage points.
+  const Band speeds[] = {
+      {10, 10.0, 14.0, "10 um between 10 and 14 m/s at 3 s (about 23%; pass within 10 points)",
+       "23%", 0.23, 3},
+      {100, 10.0, 14.0, "100 um between 10 and 14 m/s at 3 s (about 35%; pass within 10 points)",
+       "35%", 0.35, 3},
+  };
+  for (const Band& b : speeds) {
+    const int k = j.cls(b.um);
+    const DustHistogram* h = k >= 0 ? j.histogram(d.speed_histograms, k, 3.0) : nullptr;
+    if (!h) {
+      na(b.what, b.paper);
+      continue;
+    }
+    const double f = Judge::band(*h, b.lo, b.hi);
+    rows.push_back({b.what, b.paper, percent(f), verdict(std::abs(f - b.target) <= 0.10)});
+  }
+  {
+    const int k = j.cls(1000);
+    const DustHistogram* h = k >= 0 ? j.histogram(d.speed_histograms, k, 3.0) : nullptr;
+    const char* what = "1000 um mostly between 2 and 4 m/s at 3 s (the most populated 2 m/s bin)";
+    if (!h || h->fraction.empty()) {
+      na(what, "2-4 m/s");
+    } else {
+      const auto mode = std::size_t(std::max_element(h->fraction.begin(), h->fraction.end()) -
+                                    h->fraction.begin());
+      std::ostringstream ours;
+      ours << mode * 2 << "-" << mode * 2 + 2 << " m/s (" << percent(h->fraction[mode]) << ")";
+      rows.push_back({what, "2-4 m/s", ours.str(), verdict(mode == 1)});
+    }
+  }
+  return rows;
+}
+
+std::string spec_table_markdown(const Case& c, const std::vector<SpecStatement>& rows) {
+  std::ostringstream md;
+  md << "# SPEC 8.2 direct-entrainment statements: " << c.source << "\n\n"
+     << "| statement | paper | dustwake | verdict |\n|---|---|---|---|\n";
+  for (const SpecStatement& r : rows)
+    md << "| " << r.statement << " | " << r.paper << " | " << r.ours << " | " << r.verdict
+       << " |\n";
+  return md.str();
+}
+
+}  // namespace dustwake::io
