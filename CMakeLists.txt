@@ -75,8 +75,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/dustwakeConfigVersi
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dustwakeConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/dustwakeConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dustwake)
-install(FILES examples/bo105_hige.toml examples/ground_effect_sweep.toml
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/dustwake/examples)
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dustwake/examples
+        FILES_MATCHING PATTERN "*.toml" PATTERN "*.md")
 
 if(DUSTWAKE_BUILD_TESTS)
   enable_testing()

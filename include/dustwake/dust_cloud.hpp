@@ -42,6 +42,9 @@ struct SizeClass {
 struct ClassStatistics {
   double mobilised_weight = 0.0;    ///< grains in the boundary layer or airborne
   double mobilised_fraction = 0.0;  ///< mobilised / initial grains of the class
+  /// Grains that have lifted off at least once (moving now, back at rest, or gone from the
+  /// domain) / initial grains of the class.
+  double ever_mobilised_fraction = 0.0;
   double mean_height_m = 0.0;       ///< weighted mean z of the mobilised (0 if none)
   double mean_speed_mps = 0.0;      ///< weighted mean |V| of the mobilised (0 if none)
   double max_speed_mps = 0.0;

@@ -127,7 +127,8 @@ struct DustClassResult {
 
 struct DustResult {
   std::vector<DustClassResult> classes;
-  /// One row per step: t_s, then per class mobilised_fraction, mean_height_m, mean_speed_mps,
+  /// One row per step: t_s, then per class mobilised_fraction, ever_mobilised_fraction,
+  /// mean_height_m, mean_speed_mps,
   /// then total mobilised_fraction, live_clusters, ledger_relative_imbalance.
   NumberTable history;
   std::vector<DustHistogram> height_histograms;  ///< 0.25 m bins, at each output time

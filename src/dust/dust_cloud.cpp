@@ -28,6 +28,7 @@ struct DustCloud::Impl {
   double delta = 0.0;
   DustCounters counters;
   double exited_kg = 0.0;
+  std::vector<double> exited_weight;  // per class: grains that left the domain
   double initial_kg = 0.0;
   std::vector<double> first_mobilised;  // per class, -1 until the first lift-off
   std::vector<double> closest_lift_off;  // per class, m, -1 until the first lift-off
@@ -39,6 +40,7 @@ struct DustCloud::Impl {
         turbulence_rng(dust::stream_seed(cs.run.seed, dust::RandomStream::turbulence)) {
     first_mobilised.assign(cloud.classes.size(), -1.0);
     closest_lift_off.assign(cloud.classes.size(), -1.0);
+    exited_weight.assign(cloud.classes.size(), 0.0);
     for (std::size_t i = 0; i < cloud.store.size(); ++i) initial_kg += cloud.store.mass(i);
   }
 
@@ -233,6 +235,7 @@ void DustCloud::step(double dt, const AirVelocity& air) {
     if (outcome[i] & exited) {
       ++m.counters.exits;
       m.exited_kg += s.mass(i);
+      m.exited_weight[std::size_t(s.size_class[i])] += s.weight[i];
       keep[i] = 0;
       any_exit = true;
     }
@@ -245,7 +248,12 @@ std::vector<ClassStatistics> DustCloud::statistics() const {
   const Impl& m = *impl_;
   const ClusterStore& s = m.cloud.store;
   std::vector<ClassStatistics> out(m.cloud.classes.size());
+  std::vector<double> ever(out.size(), 0.0);
   for (std::size_t i = 0; i < s.size(); ++i) {
+    // Bed grains that never lifted keep the origin bed; a placed cluster counts once it moves.
+    const bool moved = s.origin[i] != ClusterOrigin::bed &&
+                       (s.origin[i] != ClusterOrigin::placed || s.state[i] != ClusterState::bed);
+    if (moved) ever[std::size_t(s.size_class[i])] += s.weight[i];
     if (!is_mobilised(s.state[i])) continue;
     ClassStatistics& k = out[std::size_t(s.size_class[i])];
     const double speed = std::sqrt(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
@@ -262,6 +270,7 @@ std::vector<ClassStatistics> DustCloud::statistics() const {
     }
     const double initial = m.cloud.classes[k].initial_weight;
     st.mobilised_fraction = initial > 0.0 ? st.mobilised_weight / initial : 0.0;
+    st.ever_mobilised_fraction = initial > 0.0 ? (ever[k] + m.exited_weight[k]) / initial : 0.0;
     st.first_mobilised_s = m.first_mobilised[k];
     st.closest_lift_off_m = m.closest_lift_off[k];
   }

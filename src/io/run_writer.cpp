@@ -127,6 +127,7 @@ JsonValue dust_json(const Case& c, const DustResult& d) {
     e["outer_speed_needed_mps"] = k.size_class.outer_speed_needed_mps;
     e["initial_grains"] = k.size_class.initial_weight;
     e["mobilised_fraction"] = k.final.mobilised_fraction;
+    e["ever_mobilised_fraction"] = k.final.ever_mobilised_fraction;
     e["first_mobilised_s"] = k.final.first_mobilised_s;
     e["closest_lift_off_m"] = k.final.closest_lift_off_m;
     e["mean_height_m"] = k.final.mean_height_m;

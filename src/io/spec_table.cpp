@@ -120,28 +120,33 @@ std::vector<SpecStatement> direct_entrainment_statements(const Case& c, const Du
     na("10 um: lifted and suspended, except under the hub (none within 0.25 R)",
        "lifted; none under the hub");
   }
-  for (double t : {2.0, 3.0}) {
-    int best = -1;
-    double best_f = -1.0;
-    bool complete = true;
-    for (std::size_t k = 0; k < d.classes.size(); ++k) {
-      const double f = j.history(int(k), "mobilised_fraction", t);
-      if (!std::isfinite(f)) complete = false;
-      if (f > best_f) {
-        best_f = f;
-        best = int(k);
+  // Fig. 16 does not say whether "mobilised" means moving now or lifted at least once: both.
+  const std::pair<const char*, const char*> definitions[] = {
+      {"mobilised_fraction", "moving now"}, {"ever_mobilised_fraction", "lifted at least once"}};
+  for (const auto& [column, meaning] : definitions)
+    for (double t : {2.0, 3.0}) {
+      int best = -1;
+      double best_f = -1.0;
+      bool complete = true;
+      for (std::size_t k = 0; k < d.classes.size(); ++k) {
+        const double f = j.history(int(k), column, t);
+        if (!std::isfinite(f)) complete = false;
+        if (f > best_f) {
+          best_f = f;
+          best = int(k);
+        }
       }
+      const std::string what = std::string("100 um: the largest mobilised fraction (") +
+                               meaning + ") at " + number(t, "s");
+      if (j.cls(100) < 0 || !complete || d.classes.size() < 2) {
+        na(what, "100 um");
+        continue;
+      }
+      rows.push_back({what, "100 um",
+                      diameter_name(d.classes[std::size_t(best)].size_class.diameter_m) + " (" +
+                          percent(best_f) + ")",
+                      verdict(best == j.cls(100))});
     }
-    const std::string what = "100 um: the largest mobilised fraction at " + number(t, "s");
-    if (j.cls(100) < 0 || !complete || d.classes.size() < 2) {
-      na(what, "100 um");
-      continue;
-    }
-    rows.push_back({what, "100 um",
-                    diameter_name(d.classes[std::size_t(best)].size_class.diameter_m) + " (" +
-                        percent(best_f) + ")",
-                    verdict(best == j.cls(100))});
-  }
 
   // First mobilisation order (Fig. 20).
   {

@@ -53,7 +53,8 @@ void mobilised_histograms(const DustCloud& cloud, double t, std::vector<DustHist
 DustRecorder::DustRecorder(const Case& c, const DustCloud& cloud) : c_(c) {
   r_.history.columns.push_back("t_s");
   for (std::size_t k = 0; k < cloud.size_classes().size(); ++k)
-    for (const char* q : {"mobilised_fraction", "mean_height_m", "mean_speed_mps"})
+    for (const char* q : {"mobilised_fraction", "ever_mobilised_fraction", "mean_height_m",
+                          "mean_speed_mps"})
       r_.history.columns.push_back("class" + std::to_string(k) + "_" + q);
   for (const char* q : {"mobilised_fraction", "live_clusters", "ledger_relative_imbalance"})
     r_.history.columns.push_back(q);
@@ -73,7 +74,8 @@ void DustRecorder::record(const DustCloud& cloud) {
   std::vector<double> row{t};
   double mobilised = 0.0, initial = 0.0;
   for (std::size_t k = 0; k < st.size(); ++k) {
-    row.insert(row.end(), {st[k].mobilised_fraction, st[k].mean_height_m, st[k].mean_speed_mps});
+    row.insert(row.end(), {st[k].mobilised_fraction, st[k].ever_mobilised_fraction,
+                           st[k].mean_height_m, st[k].mean_speed_mps});
     mobilised += st[k].mobilised_weight;
     initial += cloud.size_classes()[k].initial_weight;
   }
