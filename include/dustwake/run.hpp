@@ -77,6 +77,10 @@ struct GroundwashResult {
   /// flow is axisymmetric; the grid maximum above also carries the wake's wander.
   double azimuthal_max_radial_mps = 0.0;
   double r_of_azimuthal_max_over_R = 0.0;
+  /// The largest instantaneous horizontal speed of any sample on the grid, m/s, and its r/R:
+  /// what grains with a high threshold feel (a vortex passing low over the ground).
+  double max_instant_speed_mps = 0.0;
+  double r_of_max_instant_over_R = 0.0;
 };
 
 /// One hub height of the ground-effect sweep (thrusts of rotor 0, means over the second half

@@ -41,6 +41,8 @@ JsonValue groundwash_json(const GroundwashResult& g) {
   j["under_hub_max_mps"] = g.under_hub_max_mps;
   j["azimuthal_max_radial_mps"] = g.azimuthal_max_radial_mps;
   j["r_of_azimuthal_max_over_R"] = g.r_of_azimuthal_max_over_R;
+  j["max_instant_speed_mps"] = g.max_instant_speed_mps;
+  j["r_of_max_instant_over_R"] = g.r_of_max_instant_over_R;
   j["bl_thickness_m"] = g.bl_thickness_m;
   j["averaged_turns"] = g.averaged_turns;
   return j;

@@ -135,6 +135,10 @@ class GroundwashSampler {
       sum_u_[p] += u;
       sum_v_[p] += v;
       sum_speed_[p] += std::hypot(u, v);
+      if (std::hypot(u, v) > max_instant_) {
+        max_instant_ = std::hypot(u, v);
+        r_of_max_instant_ = std::hypot(points_[3 * p] - hub_x_, points_[3 * p + 1] - hub_y_);
+      }
     }
     const double* pv = vel.data() + 3 * grid_count_;
     for (std::size_t sh = 0; sh < sum_vr_.size(); ++sh)
@@ -199,6 +203,8 @@ class GroundwashSampler {
       g.grid.push_back(q);
     }
     azimuthal_outwash(g);
+    g.max_instant_speed_mps = samples_ > 0 ? max_instant_ : kNaN;
+    g.r_of_max_instant_over_R = samples_ > 0 ? r_of_max_instant_ / radius_ : kNaN;
     for (std::size_t s = 0; s < std::size(kStations); ++s) {
       RadialProfile prof;
       prof.r_over_R = kStations[s];
@@ -227,6 +233,7 @@ class GroundwashSampler {
   std::size_t grid_count_ = 0;
   std::vector<double> sum_u_, sum_v_, sum_speed_, sum_vr_;
   std::size_t samples_ = 0;
+  double max_instant_ = 0.0, r_of_max_instant_ = 0.0;  // largest sampled speed, m/s, and where (m)
 };
 
 NumberTable history_table(std::size_t rotors) {
