@@ -80,6 +80,10 @@ enum class TrailedModel { tip_root, full_sheet };
 /// geometry, above the ground only), or impulsively from nothing.
 enum class WakeStart { prescribed, impulsive };
 
+/// How induced velocities are summed: every segment at every point, the Barnes-Hut treecode,
+/// or whichever is faster for the sizes at hand (the tree for large wakes at many points).
+enum class VelocitySum { direct, tree, automatic };
+
 struct WakeSettings {
   double azimuth_step_deg = 15.0;  ///< wake.azimuth_step_deg: emission step, [1, 45]
   double turns = 21.0;             ///< wake.turns: wake age kept, rotor turns, (0, 200]
@@ -92,6 +96,12 @@ struct WakeSettings {
   double rtol = 1e-3;                ///< wake.rtol: ARKODE relative tolerance, [1e-10, 1e-1]
   double atol_m = 1e-2;              ///< wake.atol_m: ARKODE absolute tolerance, m, [1e-12, 1]
   WakeStart start = WakeStart::prescribed;  ///< wake.start: "prescribed" | "impulsive"
+  /// wake.velocity: "direct" | "tree" | "auto" (the tree above about 1e6 segment-point pairs
+  /// and 2000 segments, where it is at least 1.5 times faster).
+  VelocitySum velocity = VelocitySum::automatic;
+  /// wake.tree_theta: the tree's opening angle (cell radius over distance), (0, 1]. The RMS
+  /// error relative to the direct sum grows about as theta^4: ~5e-4 at 0.3, 1e-3 at 0.35.
+  double tree_theta = 0.3;
 };
 
 struct GroundSettings {

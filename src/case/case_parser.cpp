@@ -365,6 +365,11 @@ WakeSettings read_wake(const Reporter& rep, const toml::table* table) {
   w.start = s.choice<WakeStart>(
       "start", w.start,
       {{"prescribed", WakeStart::prescribed}, {"impulsive", WakeStart::impulsive}});
+  w.velocity = s.choice<VelocitySum>("velocity", w.velocity,
+                                     {{"direct", VelocitySum::direct},
+                                      {"tree", VelocitySum::tree},
+                                      {"auto", VelocitySum::automatic}});
+  w.tree_theta = s.number("tree_theta", w.tree_theta, left_open(0, 1));
   s.finish();
   return w;
 }

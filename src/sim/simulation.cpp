@@ -9,6 +9,7 @@
 #include <Eigen/LU>
 
 #include "dustwake/velocity_field.hpp"
+#include "field/tree_crossover.hpp"
 #include "field/vortex_segments.hpp"
 #include "rotor/lifting_line.hpp"
 #include "sim/trim_controller.hpp"
@@ -156,7 +157,13 @@ struct Simulation::Impl {
                 std::vector<double>& vel) const {
     vel.assign(pts.size(), 0.0);
     if (segs.size() == 0 || pts.empty()) return;
-    make_direct_sum_field(segs)->induced_velocity(pts.data(), pts.size() / 3, vel.data());
+    const std::size_t n = pts.size() / 3;
+    const bool tree = c.wake.velocity == VelocitySum::tree ||
+                      (c.wake.velocity == VelocitySum::automatic &&
+                       field::tree_is_faster(segs.size(), n));
+    const auto sum =
+        tree ? make_tree_field(segs, c.wake.tree_theta) : make_direct_sum_field(segs);
+    sum->induced_velocity(pts.data(), n, vel.data());
   }
 
   void set_releases() {
