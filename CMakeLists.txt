@@ -33,6 +33,12 @@ configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/includ
 file(GLOB_RECURSE DUSTWAKE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER DUSTWAKE_SOURCES EXCLUDE REGEX "/src/cli/")
 add_library(dustwake SHARED ${DUSTWAKE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/default_case.cpp)
+# The Biot-Savart loops vectorise only where sqrt need not set errno and both arms of the
+# kernel's selects may be computed (no floating-point traps are enabled): GCC otherwise keeps
+# them scalar (3.3 times slower with AVX2). Neither option changes a value (no reassociation);
+# only the vector reduction's order of summation differs from the scalar loop's.
+set_source_files_properties(src/field/tree_field.cpp src/field/direct_sum.cpp PROPERTIES
+                            COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 add_library(dustwake::dustwake ALIAS dustwake)
 set_target_properties(dustwake PROPERTIES POSITION_INDEPENDENT_CODE ON
                       VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

@@ -47,8 +47,9 @@ inline void add_segment_velocity(double px, double py, double pz, double ax, dou
   // the Vatistas factor multiplies the Biot-Savart denominator with. Inside the foot,
   // d^2 = |r1 x r2|^2 / L^2 and |r1||r2| + r1.r2 = |r1 x r2|^2 / (|r1||r2| - r1.r2), so the
   // ratio is (|r1||r2| - r1.r2) / L^2 exactly: no 0/0 on the segment. Outside, r1.r2 > 0
-  // and the direct form has no cancellation.
-  const double d2 = foot_inside ? cross2 * inv_l2 : std::fmin(r1sq, r2sq);
+  // and the direct form has no cancellation. (A select, not std::fmin: a call to fmin keeps
+  // the loops over segments from vectorising; for numbers the two are the same.)
+  const double d2 = foot_inside ? cross2 * inv_l2 : (r1sq < r2sq ? r1sq : r2sq);
   const double ratio_num = foot_inside ? (r1r2 - dot) * inv_l2 : d2;
   const double ratio_den = foot_inside ? 1.0 : r1r2 + dot;
   const double root = std::sqrt(d2 * d2 + rc4);
