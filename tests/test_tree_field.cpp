@@ -1,5 +1,6 @@
 // The Barnes-Hut tree field against the direct sum: its limit, its convergence in theta,
-// its determinism, the ground plane through it, and the [wake] keys that choose it.
+// its determinism, the ground plane through it, the automatic choice, and the [wake] keys
+// that choose it.
 #include <doctest/doctest.h>
 
 #include <omp.h>
@@ -158,6 +159,29 @@ TEST_CASE("tree field: with images, no flow through the ground to the tree's acc
   MESSAGE("max |w| on z = 0: " << normal << " m/s against an RMS speed of " << typical);
   CHECK(typical > 0.1);
   CHECK(normal < 1e-3 * typical);
+}
+
+TEST_CASE("tree field: the automatic field takes the tree only where it pays") {
+  // Short segments on helices: the tree does far less work, and is taken.
+  const auto wake = helical_wake(20000, 1);
+  const std::vector<double> pts = random_targets(3000, 2);
+  std::vector<double> got(pts.size());
+  dustwake::make_auto_field(wake.segments, kDefaultTheta)
+      ->induced_velocity(pts.data(), pts.size() / 3, got.data());
+  CHECK(got == tree(wake.segments, pts, kDefaultTheta));
+  // Segments as long as the box they fill: every cell is near every point, and the direct
+  // sum (in the tree's order of the segments) is taken.
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(-10.0, 10.0);
+  VortexSegments tangle;
+  for (int i = 0; i < 3000; ++i)
+    tangle.add({u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}, 1.0, 0.1);
+  const std::vector<double> inside = random_targets(1000, 3);
+  std::vector<double> automatic(inside.size());
+  dustwake::make_auto_field(tangle, kDefaultTheta)
+      ->induced_velocity(inside.data(), inside.size() / 3, automatic.data());
+  CHECK(rms_relative_error(automatic, direct(tangle, inside)) < 1e-12);
+  CHECK(automatic != tree(tangle, inside, kDefaultTheta));
 }
 
 TEST_CASE("tree field: wake.velocity and wake.tree_theta") {

@@ -96,11 +96,13 @@ struct WakeSettings {
   double rtol = 1e-3;                ///< wake.rtol: ARKODE relative tolerance, [1e-10, 1e-1]
   double atol_m = 1e-2;              ///< wake.atol_m: ARKODE absolute tolerance, m, [1e-12, 1]
   WakeStart start = WakeStart::prescribed;  ///< wake.start: "prescribed" | "impulsive"
-  /// wake.velocity: "direct" | "tree" | "auto" (the tree above about 1e6 segment-point pairs
-  /// and 2000 segments, where it is at least 1.5 times faster).
+  /// wake.velocity: "direct" | "tree" | "auto". "auto" builds a tree from 2000 segments,
+  /// 128 points and 2e6 segment-point pairs up, counts the work it would do and uses it
+  /// where that predicts it at least 1.25 times faster than the direct sum.
   VelocitySum velocity = VelocitySum::automatic;
   /// wake.tree_theta: the tree's opening angle (cell radius over distance), (0, 1]. The RMS
-  /// error relative to the direct sum grows about as theta^4: ~5e-4 at 0.3, 1e-3 at 0.35.
+  /// error relative to the direct sum grows about as theta^4: 4e-4 at 0.3 and 8e-4 at 0.35
+  /// on the synthetic wake of the tests, 3e-5 to 2e-4 at 0.3 on Bo105 wakes.
   double tree_theta = 0.3;
 };
 

@@ -38,4 +38,13 @@ std::unique_ptr<VelocityField> make_direct_sum_field(const field::VortexSegments
 std::unique_ptr<VelocityField> make_tree_field(const field::VortexSegments& segments,
                                                double theta);
 
+/// The tree field where it is faster, the direct sum elsewhere, decided per evaluation: the
+/// tree is built, then walked for the given points only to count the interactions it would
+/// evaluate, and those counts, weighed by their measured costs, are compared with the direct
+/// sum's (src/field/tree_crossover.hpp). The decision depends only on the segments and the
+/// points, so the result is as deterministic as either field's.
+/// @pre 0 <= theta <= 1 (std::invalid_argument otherwise).
+std::unique_ptr<VelocityField> make_auto_field(const field::VortexSegments& segments,
+                                               double theta);
+
 }  // namespace dustwake

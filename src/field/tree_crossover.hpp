@@ -1,20 +1,32 @@
-// When the treecode is worth it: the sizes above which make_tree_field beats the direct sum.
+// When the treecode is worth it, in two stages: by size, whether to build a tree at all
+// (tree_may_be_faster), then by the work the built tree counts for the points at hand
+// (make_auto_field, tree_field.cpp). All times on one core with the AVX2 loops, theta = 0.3,
+// tree build included.
 //
-// Measured on the synthetic ground-effect wake of tests/helical_wake.hpp at theta = 0.3,
-// tree build included, half the points on the filaments and half at random, one core
-// (2-core figures were the same within the noise of a shared machine). Time of the direct
-// sum over the tree:
+// By size. On the synthetic ground-effect wake of tests/helical_wake.hpp (segments
+// 0.2-0.3 m long: the kindest case), half the points on the filaments and half at random,
+// the direct sum's time over the tree's was
 //   segments \ points    30     100    300    1000   3000   10000
-//        500           0.70   0.82   0.83   0.94   1.04   1.13
-//       1000           0.64   1.00   0.99   1.18   1.65   1.82
-//       2000           0.71   1.04   1.39   1.70   2.29   2.91
-//       4000           0.76   1.50   2.33   2.95   3.56   5.06
-//       8000           0.94   1.99   3.91   5.78   6.94   8.90
-//      16000           0.85   2.23   5.13   8.64   12.2   15.2
-// The tree is chosen where it is at least about 1.5 times faster, so that its small error
-// (RMS ~5e-4 relative at the default theta) always buys time: at 2000 segments or more, 64
-// points or more (a batch or two cannot pay for the build) and 1e6 segment-point pairs or
-// more (where the direct sum takes more than about 10 ms on one core).
+//        500           0.57   0.78   0.88   0.94   1.03   1.06
+//       1000           0.56   0.81   0.92   1.03   1.35   1.57
+//       2000           0.46   0.83   1.06   1.45   1.84   2.43
+//       4000           0.41   0.90   1.36   2.18   2.72   3.93
+//       8000           0.41   1.08   2.10   3.43   4.90   6.64
+//      16000           0.47   1.16   2.33   4.52   8.08   11.1
+// so below 2000 segments, 128 points or 2e6 segment-point pairs no tree is built.
+//
+// By work. The wakes dustwake makes are less kind. The Bo105 wake of the default case
+// (6.6e3 segments with images, 15 deg steps) has a median segment 3.9 m long: the ground
+// wake spreads to r/R = 3 and the shed segments span tip to root. With 21 turns the median
+// is 7.7 m. A cell holding a long segment is big, so most of the wake stays near: at its
+// markers the tree was 1.05 times as fast as the direct sum for the default wake, 1.44 for
+// a 5 deg wake (1.2e4 segments) and 0.95 for the 21-turn wake (1.3e4). So the automatic field
+// counts the exact segment-point pairs (near), multipole-point pairs (far) and segments
+// copied into the batches' near lists (gathered), and takes the tree where their cost, in
+// direct-sum pairs, is under kTreeCostMargin of the direct sum's. The weights were fitted
+// to 24 timed evaluations (those three wakes and the synthetic one, theta 0.3 and 0.5) and
+// predict the measured speed-up within 10% where it is between 0.7 and 3; they assume the
+// direct sum's loop is vectorised as the tree's are (see CMakeLists.txt).
 #pragma once
 
 #include <cstddef>
@@ -22,11 +34,18 @@
 namespace dustwake::field {
 
 constexpr std::size_t kTreeMinSegments = 2000;
-constexpr std::size_t kTreeMinPoints = 64;
-constexpr double kTreeMinPairs = 1e6;
+constexpr std::size_t kTreeMinPoints = 128;
+constexpr double kTreeMinPairs = 2e6;
 
-/// True where the tree field is the faster way to evaluate `segments` at `points`.
-inline bool tree_is_faster(std::size_t segments, std::size_t points) {
+constexpr double kTreeNearPairCost = 1.0;  // in pairs of the direct sum (3.2 ns at AVX2)
+constexpr double kTreeFarPairCost = 3.8;
+constexpr double kTreeGatherCost = 1.5;
+/// The tree is used where it is predicted at least 1.25 times faster, so that its error is
+/// always bought with time.
+constexpr double kTreeCostMargin = 0.8;
+
+/// False where a tree cannot beat the direct sum for `segments` at `points` (by size).
+inline bool tree_may_be_faster(std::size_t segments, std::size_t points) {
   return segments >= kTreeMinSegments && points >= kTreeMinPoints &&
          double(segments) * double(points) >= kTreeMinPairs;
 }

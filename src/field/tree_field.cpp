@@ -17,6 +17,11 @@
 // Otherwise the node is opened, and a leaf that is not accepted is summed with the exact
 // cored kernel (segment_kernel.hpp). theta = 0 accepts nothing: the direct sum in tree order.
 //
+// The automatic field (make_auto_field) first walks the tree for every batch only to count
+// what it would evaluate, and sums directly where that count, weighed by the measured cost
+// of each kind of interaction (tree_crossover.hpp), says the direct sum is cheaper: how well
+// a tree does depends on the wake's shape (long segments make big cells), not its size alone.
+//
 // Determinism: the batches depend only on the set of points (sorted by key, ties broken by
 // coordinates), each batch's lists only on its points, and each target sums its list in list
 // order, into scratch arrays aligned the same way on every thread. The result therefore does
@@ -33,15 +38,17 @@
 #include "field/segment_kernel.hpp"
 #include "field/segment_multipole.hpp"
 #include "field/segment_tree.hpp"
+#include "field/tree_crossover.hpp"
 #include "field/vortex_segments.hpp"
 
 namespace dustwake {
 namespace {
 
-// Measured on the synthetic ground-effect wake of tests/helical_wake.hpp (2e4 and 6e3
-// segments, targets on the filaments and at random, theta 0.35, one thread): leaves and
-// batches of 16 were 5-20% faster than 32 and 25-50% faster than 64 at the same error.
-constexpr std::size_t kLeafCapacity = 16;   // segments per leaf
+// Measured at theta = 0.3 on three wakes of the Bo105 case (default, 5 deg steps, 21 turns:
+// 6.6e3-1.3e4 segments, markers and 1e4 random points) and the synthetic wake of
+// tests/helical_wake.hpp (6e3, 2e4): leaves of 32 and batches of 16 were the fastest on the
+// real wakes (5-15% ahead of 16/16, 64/16 and 32/32), within 10% of the best on the rest.
+constexpr std::size_t kLeafCapacity = 32;   // segments per leaf
 constexpr std::size_t kBatchCapacity = 16;  // targets per batch
 // Vatistas n = 2: F(d) = 1 / sqrt(1 + (r_c/d)^4), so beyond 4 r_c the core changes the
 // nearest segment of an accepted node by 1 - F < 2e-3 and the rest by less. Measured: going
@@ -122,8 +129,9 @@ void sum_far(const double* px, const double* py, const double* pz, std::size_t n
 
 class TreeField final : public VelocityField {
  public:
-  TreeField(const field::VortexSegments& s, double theta)
-      : tree_(s, kLeafCapacity), theta_(theta) {}
+  /// `automatic`: sum directly where counted work says that is cheaper.
+  TreeField(const field::VortexSegments& s, double theta, bool automatic)
+      : tree_(s, kLeafCapacity), theta_(theta), automatic_(automatic) {}
 
   void induced_velocity(const double* points, std::size_t n, double* velocity) const override {
     if (n == 0) return;
@@ -136,6 +144,10 @@ class TreeField final : public VelocityField {
     sort_targets(points, n, order, keys);
     std::vector<Range> batches;
     cut_batches(keys, 0, n, 0, batches);
+    if (automatic_ && !tree_is_cheaper(points, order, batches)) {
+      make_direct_sum_field(tree_.segments())->induced_velocity(points, n, velocity);
+      return;
+    }
 
     const long long batch_count = static_cast<long long>(batches.size());
 #pragma omp parallel
@@ -147,16 +159,10 @@ class TreeField final : public VelocityField {
       for (long long b = 0; b < batch_count; ++b) {
         const Range batch = batches[std::size_t(b)];
         const std::size_t count = batch.end - batch.begin;
-        targets.resize(6, count);  // x, y, z, u, v, w
-        double* px = targets.data(0);
-        double* py = targets.data(1);
-        double* pz = targets.data(2);
-        for (std::size_t i = 0; i < count; ++i) {
-          const double* p = points + 3 * std::size_t(order[batch.begin + i]);
-          px[i] = p[0];
-          py[i] = p[1];
-          pz[i] = p[2];
-        }
+        load_batch(points, order, batch, targets);
+        const double* px = targets.data(0);
+        const double* py = targets.data(1);
+        const double* pz = targets.data(2);
         interaction_lists(px, py, pz, count, near_ranges, far, stack);
         std::size_t m = 0;
         for (const Range& r : near_ranges) m += r.end - r.begin;
@@ -177,6 +183,54 @@ class TreeField final : public VelocityField {
   }
 
  private:
+  // The batch's points into arrays 0-2 of `targets` (x, y, z), with room for u, v, w in 3-5.
+  static void load_batch(const double* points, const std::vector<std::uint32_t>& order,
+                         Range batch, AlignedArrays& targets) {
+    const std::size_t count = batch.end - batch.begin;
+    targets.resize(6, count);
+    double* px = targets.data(0);
+    double* py = targets.data(1);
+    double* pz = targets.data(2);
+    for (std::size_t i = 0; i < count; ++i) {
+      const double* p = points + 3 * std::size_t(order[batch.begin + i]);
+      px[i] = p[0];
+      py[i] = p[1];
+      pz[i] = p[2];
+    }
+  }
+
+  // Walks the tree for every batch, only counting, and weighs the counts by their measured
+  // costs (tree_crossover.hpp). Integer sums: the decision does not depend on the threads.
+  bool tree_is_cheaper(const double* points, const std::vector<std::uint32_t>& order,
+                       const std::vector<Range>& batches) const {
+    unsigned long long near_pairs = 0, far_pairs = 0, gathered = 0;
+    const long long batch_count = static_cast<long long>(batches.size());
+#pragma omp parallel reduction(+ : near_pairs, far_pairs, gathered)
+    {
+      AlignedArrays targets;
+      std::vector<Range> near_ranges;
+      std::vector<std::uint32_t> far, stack;
+#pragma omp for schedule(dynamic)
+      for (long long b = 0; b < batch_count; ++b) {
+        const Range batch = batches[std::size_t(b)];
+        const std::size_t count = batch.end - batch.begin;
+        load_batch(points, order, batch, targets);
+        interaction_lists(targets.data(0), targets.data(1), targets.data(2), count, near_ranges,
+                          far, stack);
+        std::size_t m = 0;
+        for (const Range& r : near_ranges) m += r.end - r.begin;
+        near_pairs += m * count;
+        far_pairs += far.size() * count;
+        gathered += m;
+      }
+    }
+    const double tree_cost = field::kTreeNearPairCost * double(near_pairs) +
+                             field::kTreeFarPairCost * double(far_pairs) +
+                             field::kTreeGatherCost * double(gathered);
+    const double direct_cost = double(tree_.segments().size()) * double(order.size());
+    return tree_cost < field::kTreeCostMargin * direct_cost;
+  }
+
   // The targets in Morton order of their own bounding cube; `keys` sorted, `order` the
   // caller's index of each. Ties are broken by the coordinates, so that the sorted sequence
   // of points is the same for any order they are given in.
@@ -212,11 +266,24 @@ class TreeField final : public VelocityField {
       out.push_back({begin, end});
       return;
     }
-    std::size_t child_begin = begin;
+    // Consecutive small children are packed into one batch while it stays within capacity
+    // (all inside this cell): a split cell's children hold only 2-3 points on average.
+    std::size_t child_begin = begin, pending = begin;  // [pending, child_begin): packed so far
     for (const std::size_t child_end : ends) {
-      cut_batches(keys, child_begin, child_end, level, out);
+      const bool small = child_end - child_begin <= kBatchCapacity;
+      if (small && child_end - pending <= kBatchCapacity) {
+        child_begin = child_end;
+        continue;
+      }
+      if (pending < child_begin) out.push_back({pending, child_begin});
+      pending = child_begin;
+      if (!small) {
+        cut_batches(keys, child_begin, child_end, level, out);
+        pending = child_end;
+      }
       child_begin = child_end;
     }
+    if (pending < child_begin) out.push_back({pending, child_begin});
   }
 
   // Walks the tree against the batch's bounding sphere: accepted nodes to `far`, the segment
@@ -289,6 +356,7 @@ class TreeField final : public VelocityField {
 
   field::SegmentTree tree_;
   double theta_;
+  bool automatic_;
 };
 
 }  // namespace
@@ -297,7 +365,14 @@ std::unique_ptr<VelocityField> make_tree_field(const field::VortexSegments& segm
                                                double theta) {
   if (!(theta >= 0.0 && theta <= 1.0))
     throw std::invalid_argument("make_tree_field: theta must be in [0, 1]");
-  return std::make_unique<TreeField>(segments, theta);
+  return std::make_unique<TreeField>(segments, theta, false);
+}
+
+std::unique_ptr<VelocityField> make_auto_field(const field::VortexSegments& segments,
+                                               double theta) {
+  if (!(theta >= 0.0 && theta <= 1.0))
+    throw std::invalid_argument("make_auto_field: theta must be in [0, 1]");
+  return std::make_unique<TreeField>(segments, theta, true);
 }
 
 }  // namespace dustwake

@@ -158,11 +158,14 @@ struct Simulation::Impl {
     vel.assign(pts.size(), 0.0);
     if (segs.size() == 0 || pts.empty()) return;
     const std::size_t n = pts.size() / 3;
-    const bool tree = c.wake.velocity == VelocitySum::tree ||
-                      (c.wake.velocity == VelocitySum::automatic &&
-                       field::tree_is_faster(segs.size(), n));
-    const auto sum =
-        tree ? make_tree_field(segs, c.wake.tree_theta) : make_direct_sum_field(segs);
+    std::unique_ptr<VelocityField> sum;
+    if (c.wake.velocity == VelocitySum::tree)
+      sum = make_tree_field(segs, c.wake.tree_theta);
+    else if (c.wake.velocity == VelocitySum::automatic &&
+             field::tree_may_be_faster(segs.size(), n))
+      sum = make_auto_field(segs, c.wake.tree_theta);
+    else
+      sum = make_direct_sum_field(segs);
     sum->induced_velocity(pts.data(), n, vel.data());
   }
 
