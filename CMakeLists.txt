@@ -11,6 +11,7 @@ endif()
 
 option(DUSTWAKE_BUILD_TESTS "Build the doctest suite" ON)
 option(DUSTWAKE_BUILD_CLI "Build the dustwake command-line program" ON)
+option(DUSTWAKE_BUILD_BENCH "Build the benchmarks in bench/ (needs Google Benchmark)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -87,4 +88,8 @@ install(FILES examples/bo105_hige.toml examples/ground_effect_sweep.toml
 if(DUSTWAKE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(DUSTWAKE_BUILD_BENCH)
+  add_subdirectory(bench)
 endif()

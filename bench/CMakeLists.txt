@@ -1,0 +1,14 @@
+# Benchmarks (Google Benchmark), built with -DDUSTWAKE_BUILD_BENCH=ON where the library is
+# installed (Debian: libbenchmark-dev); without it the build goes on without them.
+find_package(benchmark CONFIG QUIET)
+if(NOT benchmark_FOUND)
+  message(STATUS "dustwake: Google Benchmark not found, bench/ is not built")
+  return()
+endif()
+
+add_executable(dustwake_bench bench_tree_field.cpp)
+# The synthetic wake is the tests' (tests/helical_wake.hpp): benchmark and tests measure
+# the same thing.
+target_include_directories(dustwake_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(dustwake_bench PRIVATE ${DUSTWAKE_WARNINGS})
+target_link_libraries(dustwake_bench PRIVATE dustwake benchmark::benchmark OpenMP::OpenMP_CXX)
