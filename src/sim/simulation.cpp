@@ -9,6 +9,7 @@
 #include <Eigen/LU>
 
 #include "dustwake/velocity_field.hpp"
+#include "field/tree_crossover.hpp"
 #include "field/vortex_segments.hpp"
 #include "rotor/lifting_line.hpp"
 #include "sim/trim_controller.hpp"
@@ -156,7 +157,16 @@ struct Simulation::Impl {
                 std::vector<double>& vel) const {
     vel.assign(pts.size(), 0.0);
     if (segs.size() == 0 || pts.empty()) return;
-    make_direct_sum_field(segs)->induced_velocity(pts.data(), pts.size() / 3, vel.data());
+    const std::size_t n = pts.size() / 3;
+    std::unique_ptr<VelocityField> sum;
+    if (c.wake.velocity == VelocitySum::tree)
+      sum = make_tree_field(segs, c.wake.tree_theta);
+    else if (c.wake.velocity == VelocitySum::automatic &&
+             field::tree_may_be_faster(segs.size(), n))
+      sum = make_auto_field(segs, c.wake.tree_theta);
+    else
+      sum = make_direct_sum_field(segs);
+    sum->induced_velocity(pts.data(), n, vel.data());
   }
 
   void set_releases() {
