@@ -65,6 +65,22 @@ class Simulation {
   std::vector<RotorResult> rotor_results() const;
   std::size_t rotor_count() const;
   void set_collective_deg(std::size_t rotor, double collective_deg);
+  double collective_deg(std::size_t rotor) const;  ///< theta_0 used by the next step, deg
+
+  /// Flies `rotor`'s hub: from now on it passes through `position_m` at time `at_time_s` and
+  /// moves with the constant `velocity_mps` (the blades, their loads and the wake they emit
+  /// follow). at_time_s may differ from time() (a caller's clock that runs ahead of the
+  /// stepped time by part of a step); the hub is where this straight line puts it at each
+  /// step. The caller checks that the hub stays above the ground (z > 0) with images on.
+  void set_hub_motion(std::size_t rotor, double at_time_s, const Vec3Array& position_m,
+                      const Vec3Array& velocity_mps);
+  Vec3Array hub_position(std::size_t rotor, double time_s) const;  ///< m, at time_s
+  Vec3Array hub_velocity(std::size_t rotor) const;                 ///< m/s
+  /// Sets `rotor`'s speed (> 0) from time() on; the blade azimuth stays continuous. dt()
+  /// becomes wake.azimuth_step_deg at the fastest rotor's new speed, and the revolution mean
+  /// (and any trim) starts a new revolution.
+  void set_rpm(std::size_t rotor, double rpm);
+  double rpm(std::size_t rotor) const;
   /// Trims `rotor`'s collective toward `value` (N for thrust, W for induced power), updated
   /// once per revolution from the revolution's mean. TrimTarget::none holds the collective.
   void set_trim_target(std::size_t rotor, TrimTarget target, double value);

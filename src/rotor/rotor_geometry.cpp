@@ -9,7 +9,10 @@ constexpr double kPi = 3.14159265358979323846;
 
 RotorGeometry::RotorGeometry(const RotorSpec& spec)
     : spec_(spec),
-      omega_((spec.rotation == Rotation::ccw ? 1.0 : -1.0) * spec.rpm * 2.0 * kPi / 60.0) {
+      omega_((spec.rotation == Rotation::ccw ? 1.0 : -1.0) * spec.rpm * 2.0 * kPi / 60.0),
+      psi_ref_(spec.azimuth0_deg * kPi / 180.0),
+      hub_ref_(spec.hub_m[0], spec.hub_m[1], spec.hub_m[2]),
+      hub_velocity_(spec.hub_velocity_mps[0], spec.hub_velocity_mps[1], spec.hub_velocity_mps[2]) {
   const int n = spec.stations;
   const double r0 = spec.root_cutout * spec.radius_m, span = spec.radius_m - r0;
   for (int j = 0; j <= n; ++j) node_r_.push_back(r0 + span * std::sin(0.5 * kPi * j / n));
@@ -19,14 +22,25 @@ RotorGeometry::RotorGeometry(const RotorSpec& spec)
   }
 }
 
+// With no change made, t - t_psi_ and t - t_hub_ are t exactly, so a run without changes gives
+// the same numbers, bit for bit, as the fixed kinematics of the case.
 double RotorGeometry::azimuth(int blade, double t) const {
-  return spec_.azimuth0_deg * kPi / 180.0 + omega_ * t +
-         circulation_sign() * 2.0 * kPi * blade / spec_.blades;
+  return psi_ref_ + omega_ * (t - t_psi_) + circulation_sign() * 2.0 * kPi * blade / spec_.blades;
 }
 
-Vec3 RotorGeometry::hub(double t) const {
-  return Vec3(spec_.hub_m[0], spec_.hub_m[1], spec_.hub_m[2]) +
-         t * Vec3(spec_.hub_velocity_mps[0], spec_.hub_velocity_mps[1], spec_.hub_velocity_mps[2]);
+Vec3 RotorGeometry::hub(double t) const { return hub_ref_ + (t - t_hub_) * hub_velocity_; }
+
+void RotorGeometry::set_hub_motion(double t_ref, const Vec3& position, const Vec3& velocity) {
+  t_hub_ = t_ref;
+  hub_ref_ = position;
+  hub_velocity_ = velocity;
+}
+
+void RotorGeometry::set_rpm(double t, double rpm) {
+  psi_ref_ = psi_ref_ + omega_ * (t - t_psi_);
+  t_psi_ = t;
+  omega_ = circulation_sign() * rpm * 2.0 * kPi / 60.0;
+  spec_.rpm = rpm;
 }
 
 Vec3 RotorGeometry::point(int blade, double r, double t) const {
@@ -40,8 +54,7 @@ Vec3 RotorGeometry::motion_direction(int blade, double t) const {
 }
 
 Vec3 RotorGeometry::point_velocity(int blade, double r, double t) const {
-  return Vec3(spec_.hub_velocity_mps[0], spec_.hub_velocity_mps[1], spec_.hub_velocity_mps[2]) +
-         std::abs(omega_) * r * motion_direction(blade, t);
+  return hub_velocity_ + std::abs(omega_) * r * motion_direction(blade, t);
 }
 
 double RotorGeometry::pitch(double collective_rad, double r) const {

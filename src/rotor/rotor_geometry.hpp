@@ -4,6 +4,12 @@
 // shaft axis +z (precone and shaft tilt zero, SPEC 8.1). Panels between stations are
 // refined toward the tip with half-cosine spacing, r_j = r_root + (R - r_root) sin(pi j/2N),
 // where the tip vortex forms and the loading changes fastest.
+//
+// The hub moves in a straight line and the blades turn at a constant rate between changes:
+// set_hub_motion() and set_rpm() start a new piece at the time given, from where the hub and
+// the blades are then, so the blade path stays continuous in azimuth (a simulator flying the
+// rotor changes them every frame). Without changes the kinematics are the case's:
+// hub = hub_m + t hub_velocity_mps, azimuth = azimuth0 + Omega t.
 #pragma once
 
 #include <vector>
@@ -42,9 +48,20 @@ class RotorGeometry {
   /// Geometric pitch at radius r for collective theta_0 (rad): theta_0 + twist (r/R - ref).
   double pitch(double collective_rad, double r) const;
 
+  /// From now on the hub passes through `position` (m) at time `t_ref` (s) and moves with
+  /// the constant `velocity` (m/s). Only times after the last change are meaningful.
+  void set_hub_motion(double t_ref, const Vec3& position, const Vec3& velocity);
+  Vec3 hub_velocity() const { return hub_velocity_; }
+  /// From time t (s) on the rotor turns at `rpm` (> 0) in its sense of rotation; the blade
+  /// azimuths are continuous at t.
+  void set_rpm(double t, double rpm);
+
  private:
   RotorSpec spec_;
   double omega_;
+  // The current piece of the kinematics: hub_ref_ at t_hub_, blade 1 at psi_ref_ at t_psi_.
+  double t_hub_ = 0.0, t_psi_ = 0.0, psi_ref_ = 0.0;
+  Vec3 hub_ref_, hub_velocity_;
   std::vector<double> node_r_, panel_r_, panel_dr_;
 };
 

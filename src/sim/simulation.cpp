@@ -58,8 +58,6 @@ struct Simulation::Impl {
   explicit Impl(const Case& cs)
       : c(cs), integrator(cs.wake.rtol, cs.wake.atol_m),
         wind(cs.air.wind_mps[0], cs.air.wind_mps[1], cs.air.wind_mps[2]) {
-    step_dt = c.wake.azimuth_step_deg * kDeg;  // provisional: no rotor means 1 step = this
-    double smallest = 1e300;
     for (const RotorSpec& spec : c.rotors) {
       geometry.push_back(std::make_unique<rotor::RotorGeometry>(spec));
       const rotor::RotorGeometry& g = *geometry.back();
@@ -77,22 +75,30 @@ struct Simulation::Impl {
       trim.push_back(tc);
       collective.push_back(theta);
       sections.emplace_back(spec.blades, std::vector<rotor::Section>(g.panels()));
-      smallest = std::min(smallest, c.wake.azimuth_step_deg * kDeg / std::abs(g.omega()));
     }
     for (std::size_t r = 0; r < c.rotors.size(); ++r)
       if (trim[r].target == TrimTarget::thrust) collective[r] = initial_collective(r, trim[r].value);
-    if (!c.rotors.empty()) {
-      step_dt = smallest;
-      period = 2.0 * kPi / std::abs(geometry.front()->omega());
-      steps_per_revolution = std::max(1, int(std::lround(period / step_dt)));
-    } else {
-      step_dt = 0.01;
-      period = step_dt;
-    }
+    update_timing();
     loads.resize(c.rotors.size());
     revolution_sum.resize(c.rotors.size());
     revolution_mean.resize(c.rotors.size());
     if (c.wake.start == WakeStart::prescribed) seed_prescribed_wakes();
+  }
+
+  // The emission step is the azimuth step of the fastest rotor, so that no rotor's wake is
+  // emitted more coarsely than wake.azimuth_step_deg; the revolution is rotor 0's.
+  void update_timing() {
+    if (geometry.empty()) {
+      step_dt = 0.01;
+      period = step_dt;
+      return;
+    }
+    double smallest = 1e300;
+    for (const auto& g : geometry)
+      smallest = std::min(smallest, c.wake.azimuth_step_deg * kDeg / std::abs(g->omega()));
+    step_dt = smallest;
+    period = 2.0 * kPi / std::abs(geometry.front()->omega());
+    steps_per_revolution = std::max(1, int(std::lround(period / step_dt)));
   }
 
   // Sections in uniform momentum inflow v = sqrt(T/(2 rho A)) (fixed point on T), then a
@@ -404,6 +410,38 @@ std::vector<RotorResult> Simulation::revolution_mean() const {
 void Simulation::set_collective_deg(std::size_t rotor, double collective_deg) {
   impl_->collective.at(rotor) = collective_deg * kDeg;
 }
+
+double Simulation::collective_deg(std::size_t rotor) const {
+  return impl_->collective.at(rotor) / kDeg;
+}
+
+void Simulation::set_hub_motion(std::size_t rotor, double at_time_s, const Vec3Array& position_m,
+                                const Vec3Array& velocity_mps) {
+  impl_->geometry.at(rotor)->set_hub_motion(at_time_s,
+                                            Vec3(position_m[0], position_m[1], position_m[2]),
+                                            Vec3(velocity_mps[0], velocity_mps[1], velocity_mps[2]));
+}
+
+Vec3Array Simulation::hub_position(std::size_t rotor, double time_s) const {
+  const Vec3 p = impl_->geometry.at(rotor)->hub(time_s);
+  return {p.x(), p.y(), p.z()};
+}
+
+Vec3Array Simulation::hub_velocity(std::size_t rotor) const {
+  const Vec3 v = impl_->geometry.at(rotor)->hub_velocity();
+  return {v.x(), v.y(), v.z()};
+}
+
+void Simulation::set_rpm(std::size_t rotor, double rpm) {
+  Impl& m = *impl_;
+  m.geometry.at(rotor)->set_rpm(m.t, rpm);
+  m.update_timing();
+  // A mean over a revolution flown at two speeds would be neither's: start a new one.
+  m.steps_in_revolution = 0;
+  for (auto& s : m.revolution_sum) s = {};
+}
+
+double Simulation::rpm(std::size_t rotor) const { return impl_->geometry.at(rotor)->spec().rpm; }
 
 void Simulation::set_trim_target(std::size_t rotor, TrimTarget target, double value) {
   auto& tc = impl_->trim.at(rotor);
