@@ -32,7 +32,22 @@ configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/includ
 
 file(GLOB_RECURSE DUSTWAKE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER DUSTWAKE_SOURCES EXCLUDE REGEX "/src/cli/")
-add_library(dustwake SHARED ${DUSTWAKE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/default_case.cpp)
+# The engine is compiled once, into an object library that both shared libraries take: the
+# C++ library dustwake (which exports its C++ symbols) and the C API's dustwake_c (which
+# exports only dw_*).
+add_library(dustwake_objects OBJECT ${DUSTWAKE_SOURCES}
+            ${CMAKE_CURRENT_BINARY_DIR}/generated/default_case.cpp)
+set_target_properties(dustwake_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(dustwake_objects
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/generated/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(dustwake_objects PRIVATE ${DUSTWAKE_WARNINGS})
+target_link_libraries(dustwake_objects
+  PUBLIC Eigen3::Eigen
+  PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared tomlplusplus::tomlplusplus
+          Boost::headers OpenMP::OpenMP_CXX)
+
+add_library(dustwake SHARED $<TARGET_OBJECTS:dustwake_objects>)
 add_library(dustwake::dustwake ALIAS dustwake)
 set_target_properties(dustwake PROPERTIES POSITION_INDEPENDENT_CODE ON
                       VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
@@ -41,11 +56,40 @@ target_include_directories(dustwake
          $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_compile_options(dustwake PRIVATE ${DUSTWAKE_WARNINGS})
 target_link_libraries(dustwake
   PUBLIC Eigen3::Eigen
   PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared tomlplusplus::tomlplusplus
-          Boost::headers OpenMP::OpenMP_CXX)
+          OpenMP::OpenMP_CXX)
+
+# The C API (capi/): its own shared library, so that only dw_* symbols are exported. The
+# wrapper is compiled with hidden visibility and DW_API on each dw_* function; the engine's
+# objects keep default visibility (libdustwake.so needs it), so a linker version script makes
+# everything but dw_* local in this library.
+include(GenerateExportHeader)
+configure_file(capi/dustwake_version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/capi/dustwake_version.h @ONLY)
+add_library(dustwake_c SHARED capi/dustwake.cpp $<TARGET_OBJECTS:dustwake_objects>)
+add_library(dustwake::dustwake_c ALIAS dustwake_c)
+generate_export_header(dustwake_c BASE_NAME DW EXPORT_MACRO_NAME DW_API
+                       EXPORT_FILE_NAME ${CMAKE_CURRENT_BINARY_DIR}/generated/capi/dustwake_export.h)
+set_target_properties(dustwake_c PROPERTIES POSITION_INDEPENDENT_CODE ON
+                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(dustwake_c
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/capi>
+         $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated/capi>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/generated/include)
+target_compile_options(dustwake_c PRIVATE ${DUSTWAKE_WARNINGS})
+target_link_libraries(dustwake_c
+  PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared tomlplusplus::tomlplusplus
+          OpenMP::OpenMP_CXX)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
+  set(DUSTWAKE_C_MAP ${CMAKE_CURRENT_SOURCE_DIR}/capi/dustwake_c.map)
+  # --no-undefined: a C host links this library alone, so it must carry all it needs.
+  target_link_options(dustwake_c PRIVATE "LINKER:--version-script=${DUSTWAKE_C_MAP}"
+                      "LINKER:--no-undefined")
+  set_target_properties(dustwake_c PROPERTIES LINK_DEPENDS ${DUSTWAKE_C_MAP})
+endif()
 
 if(DUSTWAKE_BUILD_CLI)
   file(GLOB DUSTWAKE_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
@@ -58,13 +102,16 @@ if(DUSTWAKE_BUILD_CLI)
 endif()
 
 # Installed package: find_package(dustwake CONFIG) gives dustwake::dustwake.
-install(TARGETS dustwake EXPORT dustwakeTargets
+install(TARGETS dustwake dustwake_c EXPORT dustwakeTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/dustwake DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/include/dustwake/version.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dustwake)
+install(FILES capi/dustwake.h ${CMAKE_CURRENT_BINARY_DIR}/generated/capi/dustwake_export.h
+              ${CMAKE_CURRENT_BINARY_DIR}/generated/capi/dustwake_version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT dustwakeTargets NAMESPACE dustwake::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dustwake)
 configure_package_config_file(cmake/dustwakeConfig.cmake.in

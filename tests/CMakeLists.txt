@@ -7,7 +7,8 @@ add_executable(dustwake_tests ${DUSTWAKE_TEST_SOURCES})
 target_include_directories(dustwake_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(dustwake_tests PRIVATE ${DUSTWAKE_WARNINGS})
 target_compile_definitions(dustwake_tests PRIVATE DUSTWAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(dustwake_tests PRIVATE dustwake doctest::doctest OpenMP::OpenMP_CXX)
+# dustwake_c too: tests/test_capi.cpp checks the C API against the C++ engine.
+target_link_libraries(dustwake_tests PRIVATE dustwake dustwake_c doctest::doctest OpenMP::OpenMP_CXX)
 doctest_discover_tests(dustwake_tests)
 
 # Installs this build into a temporary prefix and builds and runs a consumer project against
@@ -23,3 +24,11 @@ add_test(NAME install_and_consume
           -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
 set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600 LABELS install)
+
+# The C API's library exports only dw_* symbols, and all that dustwake.h declares.
+add_test(NAME capi_symbols
+  COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBRARY=$<TARGET_FILE:dustwake_c>
+          -DHEADER=${PROJECT_SOURCE_DIR}/capi/dustwake.h
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/capi/check_symbols.cmake)
+set_tests_properties(capi_symbols PROPERTIES LABELS capi TIMEOUT 60)
+

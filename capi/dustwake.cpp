@@ -1,0 +1,630 @@
+// The C API (dustwake.h) over the C++ engine.
+//
+// Every extern "C" function is one call through guard(): it checks the handle, runs the body
+// and turns anything thrown into a status and a message (per handle, or per thread when there
+// is no handle), so no exception reaches the host. Bodies validate every argument before they
+// change anything: a failed call leaves the handle as it was. The one exception is a step
+// that throws inside the engine: the wake is then half-stepped, so the handle is marked
+// failed and refuses all further work.
+#include "dustwake.h"
+
+#include <omp.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <new>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "dustwake/case.hpp"
+#include "dustwake/dust_cloud.hpp"
+#include "dustwake/simulation.hpp"
+
+namespace {
+
+using dustwake::Case;
+using dustwake::ClusterState;
+using dustwake::DustCloud;
+using dustwake::Simulation;
+
+constexpr double kPi = 3.14159265358979323846;
+// An internal step is taken when it ends at or before the target plus this (dustwake.h).
+constexpr double kTimeSlack_s = 1e-9;
+
+// A failure the API itself diagnoses: a status with its message.
+struct Failure {
+  dw_status status;
+  std::string message;
+};
+
+[[noreturn]] void fail(dw_status status, std::string message) {
+  throw Failure{status, std::move(message)};
+}
+
+// Values in messages: in full by default, so that the caller sees exactly what it passed.
+std::string number(double v, int digits = 17) {
+  std::ostringstream s;
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+void require_pointer(const void* p, const char* name) {
+  if (!p) fail(DW_ERR_NULL, std::string(name) + " is NULL");
+}
+
+void require_finite(double v, const char* name) {
+  if (!std::isfinite(v)) fail(DW_ERR_ARGUMENT, std::string(name) + " = " + number(v) + " is not finite");
+}
+
+// n points of 3 doubles: n x 3 must not overflow, and arrays are needed only when n > 0.
+void require_points(std::size_t n, const void* in, const char* in_name, const void* out,
+                    const char* out_name) {
+  if (n > std::numeric_limits<std::size_t>::max() / (3 * sizeof(double)))
+    fail(DW_ERR_ARGUMENT, "n = " + std::to_string(n) + " points is too many to address");
+  if (n == 0) return;
+  require_pointer(in, in_name);
+  require_pointer(out, out_name);
+}
+
+// Sets the OpenMP thread count of this thread to the case's for the length of a call, then
+// gives the host back its own setting (the engine would otherwise change it for good).
+class ThreadScope {
+ public:
+  explicit ThreadScope(int threads) : previous_(omp_get_max_threads()), set_(threads > 0) {
+    if (set_) omp_set_num_threads(threads);
+  }
+  ~ThreadScope() {
+    if (set_) omp_set_num_threads(previous_);
+  }
+  ThreadScope(const ThreadScope&) = delete;
+  ThreadScope& operator=(const ThreadScope&) = delete;
+
+ private:
+  int previous_;
+  bool set_;
+};
+
+thread_local std::string thread_error;  // dw_last_error(NULL)
+
+}  // namespace
+
+struct dw_sim {
+  Case held;                         // the case with every collective held after the trim
+  std::unique_ptr<Simulation> sim;
+  std::unique_ptr<DustCloud> dust;   // null without [dust]
+  double requested_s = 0.0;          // the caller's clock (dustwake.h, Time)
+  bool failed = false;               // a step threw inside the engine: the state is half-stepped
+  bool in_callback = false;
+  unsigned event_mask = 0;
+  dw_event_fn event_fn = nullptr;
+  void* event_user_data = nullptr;
+  mutable std::string last_error;
+};
+
+namespace {
+
+// What a call may do: read the handle, or change it (refused from inside a callback).
+enum class Access { read, write };
+
+void record(std::string& slot, const char* function, const std::string& message) noexcept {
+  try {
+    slot = std::string(function) + ": " + message;
+  } catch (...) {
+    slot.clear();  // no memory for the message; the status still says what happened
+  }
+}
+
+dw_status failure(const dw_sim* sim, const char* function, dw_status status,
+                  const std::string& message) noexcept {
+  record(sim ? sim->last_error : thread_error, function, message);
+  return status;
+}
+
+// The one guard: every entry point with a handle is a call of this.
+template <class Body>
+dw_status guard(const dw_sim* sim, const char* function, Access access, Body&& body) noexcept {
+  try {
+    if (!sim) return failure(nullptr, function, DW_ERR_NULL, "sim is NULL");
+    if (sim->failed)
+      return failure(sim, function, DW_ERR_STATE,
+                     "an earlier step failed inside the engine; only dw_sim_destroy() is allowed");
+    if (access == Access::write && sim->in_callback)
+      return failure(sim, function, DW_ERR_STATE,
+                     "called from inside this handle's event callback, which may only query it");
+    body();
+    return DW_OK;
+  } catch (const Failure& f) {
+    return failure(sim, function, f.status, f.message);
+  } catch (const dustwake::CaseError& e) {
+    return failure(sim, function, DW_ERR_CASE, e.what());
+  } catch (const std::bad_alloc&) {
+    return failure(sim, function, DW_ERR_MEMORY, "out of memory");
+  } catch (const std::exception& e) {
+    return failure(sim, function, DW_ERR_INTERNAL, e.what());
+  } catch (...) {
+    return failure(sim, function, DW_ERR_INTERNAL, "unknown exception");
+  }
+}
+
+std::size_t checked_rotor(const dw_sim& s, std::size_t rotor) {
+  if (rotor >= s.sim->rotor_count())
+    fail(DW_ERR_ARGUMENT, "rotor = " + std::to_string(rotor) + " is out of range: the case has " +
+                              std::to_string(s.sim->rotor_count()) + " rotor(s), numbered from 0");
+  return rotor;
+}
+
+// Trim out of ground effect, then hold: the sequence of dustwake run (src/sim/case_runner.cpp).
+std::unique_ptr<dw_sim> make_sim(const Case& c) {
+  const ThreadScope threads(c.run.threads);
+  auto s = std::make_unique<dw_sim>();
+  s->held = c;
+  bool trims = false;
+  for (const auto& r : c.rotors) trims = trims || r.trim_thrust_N.has_value();
+  if (trims) {
+    const std::vector<double> collective = dustwake::trim_collectives_out_of_ground_effect(c);
+    for (std::size_t r = 0; r < s->held.rotors.size(); ++r) {
+      s->held.rotors[r].collective_deg = collective[r];
+      s->held.rotors[r].trim_thrust_N.reset();
+    }
+  }
+  s->held.ground_effect.reset();  // a sweep is a dustwake run feature, not a stepped simulation
+  s->sim = std::make_unique<Simulation>(s->held);
+  if (s->held.dust) s->dust = std::make_unique<DustCloud>(s->held);
+  return s;
+}
+
+// Creation has no handle yet: its failures go to the thread's message.
+template <class Make>
+dw_status create(const char* function, dw_sim** out, Make&& make) noexcept {
+  try {
+    if (!out) return failure(nullptr, function, DW_ERR_NULL, "sim (the out-parameter) is NULL");
+    *out = nullptr;
+    *out = make().release();
+    return DW_OK;
+  } catch (const Failure& f) {
+    return failure(nullptr, function, f.status, f.message);
+  } catch (const dustwake::CaseError& e) {
+    return failure(nullptr, function, DW_ERR_CASE, e.what());
+  } catch (const std::bad_alloc&) {
+    return failure(nullptr, function, DW_ERR_MEMORY, "out of memory");
+  } catch (const std::exception& e) {
+    return failure(nullptr, function, DW_ERR_INTERNAL, e.what());
+  } catch (...) {
+    return failure(nullptr, function, DW_ERR_INTERNAL, "unknown exception");
+  }
+}
+
+std::string read_file(const char* path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    fail(DW_ERR_IO, std::string("cannot read case file '") + path + "': it is a directory");
+  errno = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int err = errno;
+    fail(DW_ERR_IO, std::string("cannot read case file '") + path + "'" +
+                        (err != 0 ? std::string(": ") + std::strerror(err) : std::string()));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) fail(DW_ERR_IO, std::string("error reading case file '") + path + "'");
+  return text.str();
+}
+
+// The number of internal steps an advance to `target` takes: the engine's own time sum
+// (t += dt), mirrored, so that the count is exactly the steps the loop below will take.
+// One call may take at most this many internal steps (days of computing): a larger target is
+// almost surely a unit mistake, and a far target would also stall the time sum (t + dt == t).
+constexpr double kMaxStepsPerCall = 1e8;
+
+long steps_until(const Simulation& sim, double target) {
+  const double estimate = (target - sim.time()) / sim.dt();
+  if (estimate > kMaxStepsPerCall)
+    fail(DW_ERR_ARGUMENT, "t_s = " + number(target) + " s is " + number(estimate, 3) +
+                              " internal steps of " + number(sim.dt(), 6) +
+                              " s away; one call takes at most 1e8");
+  long k = 0;
+  for (double t = sim.time(); t + sim.dt() <= target + kTimeSlack_s; t += sim.dt()) ++k;
+  return k;
+}
+
+// With ground images a hub at or below z = 0 has no meaning (its image would be above it).
+void check_hubs_above_ground(const dw_sim& s, long steps) {
+  if (!s.held.ground.images || steps == 0) return;
+  const Simulation& sim = *s.sim;
+  // The hubs move in straight lines, so the first and the last step start bound the rest.
+  const double last_start = sim.time() + double(steps - 1) * sim.dt();
+  for (std::size_t r = 0; r < sim.rotor_count(); ++r)
+    for (double t : {sim.time(), last_start}) {
+      const double z = sim.hub_position(r, t)[2];
+      if (!(z > 0.0))
+        fail(DW_ERR_ARGUMENT, "rotor " + std::to_string(r) + "'s hub would be at z = " +
+                                  number(z) + " m (at or below the ground) at t = " + number(t) +
+                                  " s; the case has ground images, so it must stay above z = 0");
+    }
+}
+
+// One internal step: dust in the air at the step's start, then the wake (case_runner's order).
+// Returns false when a callback asked to stop.
+bool internal_step(dw_sim& s) {
+  const dustwake::DustCounters before =
+      s.dust ? s.dust->counters() : dustwake::DustCounters{};
+  try {
+    if (s.dust) {
+      const Simulation& sim = *s.sim;
+      s.dust->step(sim.dt(), [&sim](const double* p, std::size_t n, double* v) {
+        sim.velocity(p, n, v);
+      });
+    }
+    s.sim->step();
+  } catch (const std::bad_alloc&) {
+    s.failed = true;
+    throw;
+  } catch (const std::runtime_error& e) {
+    s.failed = true;
+    fail(DW_ERR_NUMERICAL, e.what());
+  } catch (...) {
+    s.failed = true;
+    throw;
+  }
+  if (!s.dust || !s.event_fn || s.event_mask == 0) return true;
+  const dustwake::DustCounters& after = s.dust->counters();
+  const std::pair<dw_event_kind, long> happened[] = {
+      {DW_EVENT_ENTRAINMENT, after.entrainments - before.entrainments},
+      {DW_EVENT_DEPOSITION, after.depositions - before.depositions},
+      {DW_EVENT_EXIT, after.exits - before.exits}};
+  for (const auto& [kind, count] : happened) {
+    if (count <= 0 || !(s.event_mask & unsigned(kind))) continue;
+    s.in_callback = true;
+    int answer = 0;
+    try {
+      answer = s.event_fn(int(kind), std::int64_t(count), s.sim->time(), s.event_user_data);
+    } catch (...) {
+      s.in_callback = false;  // a C callback cannot throw; a C++ one that does is a host bug
+      throw;
+    }
+    s.in_callback = false;
+    if (answer != 0) return false;
+  }
+  return true;
+}
+
+void advance_to(dw_sim& s, double target) {
+  require_finite(target, "t_s");
+  if (target < s.requested_s)
+    fail(DW_ERR_ARGUMENT, "t_s = " + number(target) + " s is before the requested time " +
+                              number(s.requested_s) + " s: time only goes forward");
+  const long steps = steps_until(*s.sim, target);
+  check_hubs_above_ground(s, steps);
+  const ThreadScope threads(s.held.run.threads);
+  for (long k = 0; k < steps; ++k)
+    if (!internal_step(s)) {
+      s.requested_s = s.sim->time();
+      fail(DW_ERR_STOPPED_BY_CALLBACK, "an event callback returned non-zero at t = " +
+                                           number(s.sim->time()) + " s");
+    }
+  s.requested_s = target;
+}
+
+void copy3(const double* from, double* to) {
+  for (int k = 0; k < 3; ++k) to[k] = from[k];
+}
+
+// Volume of the part of a sphere of radius r centred at height h >= 0 above the plane z = 0.
+double volume_above_ground(double r, double h) {
+  const double whole = 4.0 / 3.0 * kPi * r * r * r;
+  if (h >= r) return whole;
+  const double cap = r - h;  // height of the cap below the ground
+  return whole - kPi * cap * cap * (3.0 * r - cap) / 3.0;
+}
+
+}  // namespace
+
+extern "C" {
+
+int dw_version_number(void) { return DW_VERSION_NUMBER; }
+
+const char* dw_version_string(void) { return DW_VERSION_STRING; }
+
+const char* dw_status_string(dw_status status) {
+  switch (status) {
+#define DW_STATUS_CASE_(name, value, message) \
+  case name:                                  \
+    return message;
+    DW_STATUS_LIST(DW_STATUS_CASE_)
+#undef DW_STATUS_CASE_
+  }
+  return "unknown dw_status";
+}
+
+const char* dw_last_error(const dw_sim* sim) {
+  return sim ? sim->last_error.c_str() : thread_error.c_str();
+}
+
+dw_status dw_sim_create_from_string(const char* toml, dw_sim** sim) {
+  return create("dw_sim_create_from_string", sim, [&] {
+    require_pointer(toml, "toml");
+    return make_sim(dustwake::parse_case(toml, {}, "<string>"));
+  });
+}
+
+dw_status dw_sim_create_from_file(const char* path, dw_sim** sim) {
+  return create("dw_sim_create_from_file", sim, [&] {
+    require_pointer(path, "path");
+    return make_sim(dustwake::parse_case(read_file(path), {}, path));
+  });
+}
+
+dw_status dw_sim_destroy(dw_sim* sim) {
+  if (!sim) return DW_OK;
+  if (sim->in_callback)
+    return failure(sim, "dw_sim_destroy", DW_ERR_STATE,
+                   "called from inside this handle's event callback; nothing was freed");
+  delete sim;  // the engine's destructors do not throw
+  return DW_OK;
+}
+
+dw_status dw_sim_step(dw_sim* sim, double dt_s) {
+  return guard(sim, "dw_sim_step", Access::write, [&] {
+    require_finite(dt_s, "dt_s");
+    if (!(dt_s > 0.0)) fail(DW_ERR_ARGUMENT, "dt_s = " + number(dt_s) + " s must be > 0");
+    advance_to(*sim, sim->requested_s + dt_s);
+  });
+}
+
+dw_status dw_sim_advance_to(dw_sim* sim, double t_s) {
+  return guard(sim, "dw_sim_advance_to", Access::write, [&] { advance_to(*sim, t_s); });
+}
+
+dw_status dw_sim_time(const dw_sim* sim, double* t_s) {
+  return guard(sim, "dw_sim_time", Access::read, [&] {
+    require_pointer(t_s, "t_s");
+    *t_s = sim->sim->time();
+  });
+}
+
+dw_status dw_sim_requested_time(const dw_sim* sim, double* t_s) {
+  return guard(sim, "dw_sim_requested_time", Access::read, [&] {
+    require_pointer(t_s, "t_s");
+    *t_s = sim->requested_s;
+  });
+}
+
+dw_status dw_sim_internal_step(const dw_sim* sim, double* dt_s) {
+  return guard(sim, "dw_sim_internal_step", Access::read, [&] {
+    require_pointer(dt_s, "dt_s");
+    *dt_s = sim->sim->dt();
+  });
+}
+
+dw_status dw_sim_rotor_count(const dw_sim* sim, size_t* count) {
+  return guard(sim, "dw_sim_rotor_count", Access::read, [&] {
+    require_pointer(count, "count");
+    *count = sim->sim->rotor_count();
+  });
+}
+
+dw_status dw_sim_rotor_loads(const dw_sim* sim, size_t rotor, double* thrust_N, double* torque_Nm,
+                             double* power_W, double* CT) {
+  return guard(sim, "dw_sim_rotor_loads", Access::read, [&] {
+    const std::size_t r = checked_rotor(*sim, rotor);
+    require_pointer(thrust_N, "thrust_N");
+    require_pointer(torque_Nm, "torque_Nm");
+    require_pointer(power_W, "power_W");
+    require_pointer(CT, "CT");
+    if (sim->sim->steps() == 0)
+      fail(DW_ERR_STATE, "no loads before the first internal step (advance by at least " +
+                             number(sim->sim->dt()) + " s first)");
+    const dustwake::RotorResult l = sim->sim->rotor_results()[r];
+    *thrust_N = l.thrust_N;
+    *torque_Nm = l.torque_Nm;
+    *power_W = l.power_W;
+    *CT = l.CT;
+  });
+}
+
+dw_status dw_sim_set_collective(dw_sim* sim, size_t rotor, double collective_deg) {
+  return guard(sim, "dw_sim_set_collective", Access::write, [&] {
+    const std::size_t r = checked_rotor(*sim, rotor);
+    require_finite(collective_deg, "collective_deg");
+    // The range of rotor.N.collective_deg in a case.
+    if (collective_deg < -20.0 || collective_deg > 40.0)
+      fail(DW_ERR_ARGUMENT, "collective_deg = " + number(collective_deg) +
+                                " is out of range [-20, 40] deg");
+    sim->sim->set_collective_deg(r, collective_deg);
+  });
+}
+
+dw_status dw_sim_collective(const dw_sim* sim, size_t rotor, double* collective_deg) {
+  return guard(sim, "dw_sim_collective", Access::read, [&] {
+    const std::size_t r = checked_rotor(*sim, rotor);
+    require_pointer(collective_deg, "collective_deg");
+    *collective_deg = sim->sim->collective_deg(r);
+  });
+}
+
+dw_status dw_sim_set_hub_motion(dw_sim* sim, size_t rotor, const double position_m[3],
+                                const double velocity_mps[3]) {
+  return guard(sim, "dw_sim_set_hub_motion", Access::write, [&] {
+    const std::size_t r = checked_rotor(*sim, rotor);
+    require_pointer(position_m, "position_m");
+    require_pointer(velocity_mps, "velocity_mps");
+    static const char* const p_names[] = {"position_m[0]", "position_m[1]", "position_m[2]"};
+    static const char* const v_names[] = {"velocity_mps[0]", "velocity_mps[1]", "velocity_mps[2]"};
+    for (int k = 0; k < 3; ++k) {
+      require_finite(position_m[k], p_names[k]);
+      require_finite(velocity_mps[k], v_names[k]);
+      // The range of rotor.N.hub_velocity_mps in a case.
+      if (std::abs(velocity_mps[k]) > 1000.0)
+        fail(DW_ERR_ARGUMENT, std::string(v_names[k]) + " = " + number(velocity_mps[k]) +
+                                  " m/s is out of range [-1000, 1000]");
+    }
+    if (sim->held.ground.images && !(position_m[2] > 0.0))
+      fail(DW_ERR_ARGUMENT, "position_m[2] = " + number(position_m[2]) +
+                                " m: with ground images the hub must be above the ground, z > 0");
+    sim->sim->set_hub_motion(r, sim->requested_s, {position_m[0], position_m[1], position_m[2]},
+                             {velocity_mps[0], velocity_mps[1], velocity_mps[2]});
+  });
+}
+
+dw_status dw_sim_hub_motion(const dw_sim* sim, size_t rotor, double position_m[3],
+                            double velocity_mps[3]) {
+  return guard(sim, "dw_sim_hub_motion", Access::read, [&] {
+    const std::size_t r = checked_rotor(*sim, rotor);
+    require_pointer(position_m, "position_m");
+    require_pointer(velocity_mps, "velocity_mps");
+    copy3(sim->sim->hub_position(r, sim->requested_s).data(), position_m);
+    copy3(sim->sim->hub_velocity(r).data(), velocity_mps);
+  });
+}
+
+dw_status dw_sim_set_rpm(dw_sim* sim, size_t rotor, double rpm) {
+  return guard(sim, "dw_sim_set_rpm", Access::write, [&] {
+    const std::size_t r = checked_rotor(*sim, rotor);
+    require_finite(rpm, "rpm");
+    // The range of rotor.N.rpm in a case.
+    if (!(rpm > 0.0) || rpm > 1e5)
+      fail(DW_ERR_ARGUMENT, "rpm = " + number(rpm) + " is out of range (0, 1e5]");
+    sim->sim->set_rpm(r, rpm);
+  });
+}
+
+dw_status dw_sim_rpm(const dw_sim* sim, size_t rotor, double* rpm) {
+  return guard(sim, "dw_sim_rpm", Access::read, [&] {
+    const std::size_t r = checked_rotor(*sim, rotor);
+    require_pointer(rpm, "rpm");
+    *rpm = sim->sim->rpm(r);
+  });
+}
+
+dw_status dw_sim_velocity(const dw_sim* sim, size_t n, const double* xyz, double* uvw) {
+  return guard(sim, "dw_sim_velocity", Access::read, [&] {
+    require_points(n, xyz, "xyz", uvw, "uvw");
+    for (std::size_t i = 0; i < 3 * n; ++i)
+      if (!std::isfinite(xyz[i]))
+        fail(DW_ERR_ARGUMENT, "xyz[" + std::to_string(i) + "] = " + number(xyz[i]) + " is not finite");
+    if (n == 0) return;
+    const ThreadScope threads(sim->held.run.threads);
+    sim->sim->velocity(xyz, n, uvw);
+  });
+}
+
+dw_status dw_sim_cluster_count(const dw_sim* sim, size_t* count) {
+  return guard(sim, "dw_sim_cluster_count", Access::read, [&] {
+    require_pointer(count, "count");
+    *count = sim->dust ? sim->dust->clusters().size() : 0;
+  });
+}
+
+dw_status dw_sim_export_clusters(const dw_sim* sim, size_t capacity, double* x, double* y,
+                                 double* z, double* u, double* v, double* w, double* diameter,
+                                 double* weight, int* state) {
+  return guard(sim, "dw_sim_export_clusters", Access::read, [&] {
+    if (!sim->dust) return;
+    const dustwake::ClusterStore& c = sim->dust->clusters();
+    const std::size_t n = c.size();
+    if (capacity < n)
+      fail(DW_ERR_ARGUMENT, "capacity = " + std::to_string(capacity) + " is smaller than the " +
+                                std::to_string(n) + " clusters (dw_sim_cluster_count); nothing written");
+    auto put = [n](double* out, const std::vector<double>& from) {
+      if (out) std::copy(from.begin(), from.begin() + long(n), out);
+    };
+    put(x, c.x);
+    put(y, c.y);
+    put(z, c.z);
+    put(u, c.vx);
+    put(v, c.vy);
+    put(w, c.vz);
+    put(diameter, c.diameter);
+    put(weight, c.weight);
+    if (state)
+      for (std::size_t i = 0; i < n; ++i) {
+        switch (c.state[i]) {
+          case ClusterState::bed: state[i] = DW_CLUSTER_BED; break;
+          case ClusterState::boundary_layer: state[i] = DW_CLUSTER_BOUNDARY_LAYER; break;
+          case ClusterState::airborne: state[i] = DW_CLUSTER_AIRBORNE; break;
+          case ClusterState::deposited: state[i] = DW_CLUSTER_DEPOSITED; break;
+        }
+      }
+  });
+}
+
+dw_status dw_sim_ledger(const dw_sim* sim, double* initial_kg, double* resting_kg,
+                        double* mobilised_kg, double* exited_kg) {
+  return guard(sim, "dw_sim_ledger", Access::read, [&] {
+    require_pointer(initial_kg, "initial_kg");
+    require_pointer(resting_kg, "resting_kg");
+    require_pointer(mobilised_kg, "mobilised_kg");
+    require_pointer(exited_kg, "exited_kg");
+    const dustwake::MassLedger l = sim->dust ? sim->dust->ledger() : dustwake::MassLedger{};
+    *initial_kg = l.initial_kg;
+    *resting_kg = l.resting_kg;
+    *mobilised_kg = l.mobilised_kg;
+    *exited_kg = l.exited_kg;
+  });
+}
+
+dw_status dw_sim_event_counts(const dw_sim* sim, int64_t* entrainments, int64_t* depositions,
+                              int64_t* exits) {
+  return guard(sim, "dw_sim_event_counts", Access::read, [&] {
+    require_pointer(entrainments, "entrainments");
+    require_pointer(depositions, "depositions");
+    require_pointer(exits, "exits");
+    const dustwake::DustCounters c = sim->dust ? sim->dust->counters() : dustwake::DustCounters{};
+    *entrainments = c.entrainments;
+    *depositions = c.depositions;
+    *exits = c.exits;
+  });
+}
+
+dw_status dw_sim_dust_concentration(const dw_sim* sim, double radius_m, size_t n,
+                                    const double* xyz, double* concentration_kg_m3) {
+  return guard(sim, "dw_sim_dust_concentration", Access::read, [&] {
+    require_finite(radius_m, "radius_m");
+    if (!(radius_m > 0.0) || radius_m > 1e4)
+      fail(DW_ERR_ARGUMENT, "radius_m = " + number(radius_m) + " is out of range (0, 1e4] m");
+    require_points(n, xyz, "xyz", concentration_kg_m3, "concentration_kg_m3");
+    for (std::size_t i = 0; i < 3 * n; ++i) {
+      if (!std::isfinite(xyz[i]))
+        fail(DW_ERR_ARGUMENT, "xyz[" + std::to_string(i) + "] = " + number(xyz[i]) + " is not finite");
+      if (i % 3 == 2 && xyz[i] < 0.0)
+        fail(DW_ERR_ARGUMENT, "xyz[" + std::to_string(i) + "] = " + number(xyz[i]) +
+                                  " m: a sampling point must not be below the ground");
+    }
+    const double r2 = radius_m * radius_m;
+    for (std::size_t p = 0; p < n; ++p) {
+      double mass = 0.0;
+      if (sim->dust) {
+        const dustwake::ClusterStore& c = sim->dust->clusters();
+        for (std::size_t i = 0; i < c.size(); ++i) {
+          if (!dustwake::is_mobilised(c.state[i])) continue;
+          const double dx = c.x[i] - xyz[3 * p], dy = c.y[i] - xyz[3 * p + 1],
+                       dz = c.z[i] - xyz[3 * p + 2];
+          if (dx * dx + dy * dy + dz * dz <= r2) mass += c.mass(i);
+        }
+      }
+      concentration_kg_m3[p] = mass / volume_above_ground(radius_m, xyz[3 * p + 2]);
+    }
+  });
+}
+
+dw_status dw_sim_set_event_callback(dw_sim* sim, unsigned mask, dw_event_fn fn, void* user_data) {
+  return guard(sim, "dw_sim_set_event_callback", Access::write, [&] {
+    if (mask & ~unsigned(DW_EVENT_ALL))
+      fail(DW_ERR_ARGUMENT, "mask = " + std::to_string(mask) +
+                                " has bits outside DW_EVENT_ALL (" + std::to_string(DW_EVENT_ALL) + ")");
+    sim->event_fn = fn;
+    sim->event_mask = fn ? mask : 0;
+    sim->event_user_data = fn ? user_data : nullptr;
+  });
+}
+
+}  // extern "C"

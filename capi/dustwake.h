@@ -1,0 +1,319 @@
+/**
+ * @file dustwake.h
+ * @brief dustwake's C API: a rotor's free-vortex wake in ground effect and the dust it lifts,
+ *        stepped from a host program's frame loop (a flight simulator, a coupling master).
+ *
+ * This header is the library's stable interface (plain C99; the C++ headers may change
+ * between minor versions). A simulation lives behind an opaque ::dw_sim handle made from a
+ * TOML case (the same files as the `dustwake` command reads). Every function returns a
+ * ::dw_status; results come back through out-parameters. No function prints, exits, aborts
+ * or lets a C++ exception out. A call that fails changes nothing (except where a function
+ * says otherwise), and dw_last_error() tells why.
+ *
+ * Units are SI everywhere: metres, seconds, kilograms, newtons, watts; angles in degrees
+ * where a name says `deg`; the ground is the plane z = 0, +z up. Points and vectors are
+ * packed x0 y0 z0 x1 y1 z1 ... (3 doubles per point). Rotors are numbered from 0 in the
+ * order of the case's [[rotor]] tables (also from Fortran).
+ *
+ * Threads: a handle may be used by one thread at a time; separate handles are independent
+ * and may step concurrently on different threads (each owns all of its state, its SUNDIALS
+ * context included). A step runs OpenMP loops with `run.threads` threads (0: the calling
+ * thread's OpenMP setting); the host's own OpenMP setting is restored on return.
+ *
+ * Ownership: the library owns the handle (free it with dw_sim_destroy()) and every string it
+ * returns; the caller owns every array it passes in, which the library reads or writes only
+ * during the call.
+ */
+#ifndef DUSTWAKE_H
+#define DUSTWAKE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "dustwake_export.h"
+#include "dustwake_version.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/**
+ * The statuses, one list: X(name, value, message). The enum and dw_status_string() are both
+ * generated from it, so a code and its message cannot drift apart. Values below zero are
+ * errors.
+ */
+#define DW_STATUS_LIST(X)                                                                      \
+  X(DW_OK, 0, "success")                                                                       \
+  X(DW_DISCARD, 1, "step discarded: retry with a smaller step (not returned by this version)") \
+  X(DW_ERR_NULL, -1, "a required handle or pointer is NULL")                                   \
+  X(DW_ERR_ARGUMENT, -2, "an argument is not finite, out of range or of the wrong size")       \
+  X(DW_ERR_CASE, -3, "the case is not valid TOML, breaks a rule of the case, or cannot be run") \
+  X(DW_ERR_STATE, -4, "call out of order: re-entered from a callback, before the first step, or after a failure") \
+  X(DW_ERR_NUMERICAL, -5, "numerical failure in a step (the handle cannot step any more)")     \
+  X(DW_ERR_STOPPED_BY_CALLBACK, -6, "an event callback returned non-zero")                     \
+  X(DW_ERR_IO, -7, "a file could not be read")                                                 \
+  X(DW_ERR_MEMORY, -8, "out of memory")                                                        \
+  X(DW_ERR_INTERNAL, -9, "internal error (a bug in dustwake: please report it)")
+
+#define DW_STATUS_ENUM_ENTRY_(name, value, message) name = value,
+/**
+ * What a call did. DW_DISCARD is reserved for a step the engine rejects and the caller may
+ * retry with a smaller dt; this version never returns it (its steps are not adaptive).
+ */
+typedef enum dw_status { DW_STATUS_LIST(DW_STATUS_ENUM_ENTRY_) } dw_status;
+#undef DW_STATUS_ENUM_ENTRY_
+
+/** Where a dust cluster is (dw_sim_export_clusters()'s `state`). */
+typedef enum dw_cluster_state {
+  DW_CLUSTER_BED = 0,            /**< resting on the sediment bed, never moved */
+  DW_CLUSTER_BOUNDARY_LAYER = 1, /**< moving inside the boundary layer, 0 < z < delta */
+  DW_CLUSTER_AIRBORNE = 2,       /**< moving above the boundary layer */
+  DW_CLUSTER_DEPOSITED = 3       /**< back at rest on the ground after a flight */
+} dw_cluster_state;
+
+/** Event kinds, as bits of the mask given to dw_sim_set_event_callback(). */
+typedef enum dw_event_kind {
+  DW_EVENT_ENTRAINMENT = 1, /**< clusters lifted off from rest (bed or deposited) */
+  DW_EVENT_DEPOSITION = 2,  /**< clusters whose path reached the ground and stopped there */
+  DW_EVENT_EXIT = 4         /**< clusters that left the dust domain (their mass is "exited") */
+} dw_event_kind;
+#define DW_EVENT_ALL 7
+
+/** The opaque simulation handle. */
+typedef struct dw_sim dw_sim;
+
+/**
+ * An event callback. Called after an internal step (see dw_sim_advance_to()) once for each
+ * kind in the mask whose count in that step is not zero, in the order entrainment,
+ * deposition, exit.
+ * @param kind       one ::dw_event_kind
+ * @param count      how many clusters it happened to in that step, > 0
+ * @param time_s     the end of that internal step, s (dw_sim_time() during the call)
+ * @param user_data  the pointer given to dw_sim_set_event_callback(), unchanged
+ * @return 0 to go on; anything else stops the advance after this step (the remaining kinds of
+ *         the step are not delivered; dw_sim_event_counts() still has them) and the call that
+ *         stepped returns DW_ERR_STOPPED_BY_CALLBACK.
+ * A callback may call the query functions on the handle (times, loads, velocity, clusters,
+ * ledger, counts); a call that would change it returns DW_ERR_STATE.
+ */
+typedef int (*dw_event_fn)(int kind, int64_t count, double time_s, void* user_data);
+
+/* ---------------------------------------------------------------------------------------- */
+/** @name Version and errors */
+/**@{*/
+
+/** The library's version as DW_VERSION_NUMBER (MAJOR * 10000 + MINOR * 100 + PATCH), so that a
+ *  host can check that the header it was compiled with matches the library it runs with. */
+DW_API int dw_version_number(void);
+/** The library's version as "MAJOR.MINOR.PATCH"; a static string. */
+DW_API const char* dw_version_string(void);
+/** The fixed message of a status; a static string ("unknown dw_status" for other values). */
+DW_API const char* dw_status_string(dw_status status);
+/**
+ * The message of the last failed call on `sim` (it names the function and, for a bad case,
+ * the key, the value and the allowed range); "" if none has failed. With sim == NULL: the
+ * last failure on this thread of a call that had no handle (a failed create, a NULL handle).
+ * The string belongs to the library and stays valid until the next failing call on the same
+ * handle (or thread) or dw_sim_destroy(). Never returns NULL.
+ */
+DW_API const char* dw_last_error(const dw_sim* sim);
+/**@}*/
+
+/* ---------------------------------------------------------------------------------------- */
+/** @name Creating and destroying */
+/**@{*/
+
+/**
+ * Makes a simulation from the text of a TOML case (the `dustwake` command's case format;
+ * `dustwake check` validates one). Each rotor with `trim_thrust_N` is first trimmed out of
+ * ground effect to that thrust (as `dustwake run` does: up to 16 revolutions of the case's
+ * wake without ground images, which can take seconds to minutes for a large wake); then every
+ * collective is held where it is and the simulation starts at t = 0. `run.duration_s`,
+ * `[output]` and `[ground_effect]` are not used: the caller drives time.
+ * @param toml  NUL-terminated UTF-8 text
+ * @param[out] sim  the new handle on success; NULL on failure
+ * @return DW_OK; DW_ERR_NULL; DW_ERR_CASE (bad TOML, unknown key, value out of range, a trim
+ *         that does not converge: dw_last_error(NULL) says which); DW_ERR_MEMORY.
+ */
+DW_API dw_status dw_sim_create_from_string(const char* toml, dw_sim** sim);
+/** As dw_sim_create_from_string() from a file; DW_ERR_IO when `path` cannot be read. */
+DW_API dw_status dw_sim_create_from_file(const char* path, dw_sim** sim);
+/**
+ * Frees a handle and everything it owns. NULL is a harmless no-op (DW_OK). From inside an
+ * event callback of that handle it returns DW_ERR_STATE and frees nothing.
+ */
+DW_API dw_status dw_sim_destroy(dw_sim* sim);
+/**@}*/
+
+/* ---------------------------------------------------------------------------------------- */
+/** @name Time
+ * The wake is advanced only in whole internal steps of length dw_sim_internal_step() (the
+ * emission step: `wake.azimuth_step_deg` of rotation of the fastest rotor; 5.9 ms for the
+ * Bo105 at 424 rpm and 15 deg). The handle keeps two clocks: the *requested time*, the
+ * caller's clock, which dw_sim_step() and dw_sim_advance_to() set; and the *simulated time*
+ * dw_sim_time(), a whole number of internal steps, where the state is. An advance to a
+ * target T takes internal steps while the next one ends at or before T + 1e-9 s, so
+ *   dw_sim_time() <= requested time < dw_sim_time() + dw_sim_internal_step() + 1e-9 s,
+ * and the remainder is carried into the next call: 60 Hz frames of 16.7 ms take 2 or 3 steps
+ * of 5.9 ms each, and never drift from the caller's clock. Dust moves in each internal step
+ * in the air velocity at its start (one-way coupling: dust does not change the wake).
+ */
+/**@{*/
+
+/**
+ * Advances the requested time by dt_s (> 0, finite, s): dw_sim_advance_to(sim, requested +
+ * dt_s).
+ */
+DW_API dw_status dw_sim_step(dw_sim* sim, double dt_s);
+/**
+ * Sets the requested time to t_s (finite, >= the requested time now, s) and takes the
+ * internal steps described above (possibly none). Before stepping it checks that every hub
+ * stays above the ground (z > 0, when the case has ground images) at the start of each step
+ * it would take; if not it returns DW_ERR_ARGUMENT and changes nothing.
+ * @return DW_OK; DW_ERR_NULL; DW_ERR_ARGUMENT; DW_ERR_STATE (from a callback, or after a
+ *         failure); DW_ERR_STOPPED_BY_CALLBACK (the steps before and including the one whose
+ *         callback stopped are done and the requested time is set back to dw_sim_time());
+ *         DW_ERR_NUMERICAL (the wake integrator failed inside a step: the state is that of a
+ *         half-done step, so every later call but dw_sim_destroy() and dw_last_error()
+ *         returns DW_ERR_STATE).
+ */
+DW_API dw_status dw_sim_advance_to(dw_sim* sim, double t_s);
+/** The simulated time, s: where the state is (a whole number of internal steps). */
+DW_API dw_status dw_sim_time(const dw_sim* sim, double* t_s);
+/** The requested time, s: the caller's clock, the sum of its dt_s (or its last target). */
+DW_API dw_status dw_sim_requested_time(const dw_sim* sim, double* t_s);
+/** The internal step, s. It changes only with dw_sim_set_rpm(). */
+DW_API dw_status dw_sim_internal_step(const dw_sim* sim, double* dt_s);
+/**@}*/
+
+/* ---------------------------------------------------------------------------------------- */
+/** @name Rotors
+ * `rotor` is 0 .. dw_sim_rotor_count() - 1; any other value returns DW_ERR_ARGUMENT.
+ */
+/**@{*/
+
+/** The number of rotors in the case. */
+DW_API dw_status dw_sim_rotor_count(const dw_sim* sim, size_t* count);
+/**
+ * The loads of one rotor from the lifting-line solution of the last internal step (solved at
+ * that step's start, dw_sim_time() - dw_sim_internal_step()): instantaneous, not averaged.
+ * @param[out] thrust_N   along +z, N
+ * @param[out] torque_Nm  shaft torque, N m
+ * @param[out] power_W    shaft power Omega Q, W
+ * @param[out] CT         thrust coefficient T / (rho pi R^2 (Omega R)^2)
+ * @return DW_OK; DW_ERR_NULL (any pointer NULL); DW_ERR_ARGUMENT; DW_ERR_STATE before the
+ *         first internal step (there are no loads yet).
+ */
+DW_API dw_status dw_sim_rotor_loads(const dw_sim* sim, size_t rotor, double* thrust_N,
+                                    double* torque_Nm, double* power_W, double* CT);
+/** Holds the collective pitch theta_0 (at r/R = rotor.collective_ref) at `collective_deg`,
+ *  [-20, 40] deg, from the next internal step on. */
+DW_API dw_status dw_sim_set_collective(dw_sim* sim, size_t rotor, double collective_deg);
+/** The collective pitch the next internal step uses, deg (after creation: the trimmed one). */
+DW_API dw_status dw_sim_collective(const dw_sim* sim, size_t rotor, double* collective_deg);
+/**
+ * Flies a rotor's hub: it is at `position_m` (m) at the requested time and moves from there in
+ * a straight line with `velocity_mps` (m/s, each |component| <= 1000) until the next call.
+ * The blades turn about the hub, their lift sees the hub's motion, and the wake is emitted
+ * from where the blades are. Call it every frame with the aircraft's state; the hub's
+ * attitude stays level (shaft along +z): tilting it is not supported by this version. A
+ * position that jumps away from the path of the previous call moves the blades at once and
+ * stretches only the newest wake cell, so feed positions consistent with the velocities.
+ * @return DW_ERR_ARGUMENT for a non-finite value or, with ground images, position z <= 0.
+ */
+DW_API dw_status dw_sim_set_hub_motion(dw_sim* sim, size_t rotor, const double position_m[3],
+                                       const double velocity_mps[3]);
+/** The hub's position at the requested time (m) and its velocity (m/s). */
+DW_API dw_status dw_sim_hub_motion(const dw_sim* sim, size_t rotor, double position_m[3],
+                                   double velocity_mps[3]);
+/**
+ * Sets a rotor's speed, (0, 1e5] rpm, from dw_sim_time() on (the blade azimuth is
+ * continuous). The internal step becomes `wake.azimuth_step_deg` at the fastest rotor's new
+ * speed, so the number of internal steps per frame changes with it.
+ */
+DW_API dw_status dw_sim_set_rpm(dw_sim* sim, size_t rotor, double rpm);
+/** A rotor's speed, rpm. */
+DW_API dw_status dw_sim_rpm(const dw_sim* sim, size_t rotor, double* rpm);
+/**@}*/
+
+/* ---------------------------------------------------------------------------------------- */
+/** @name Flow */
+/**@{*/
+
+/**
+ * The air velocity at n points at dw_sim_time(): the wind plus the velocity induced by every
+ * rotor's blades and wake, their ground images included. Cost: O(n x wake segments).
+ * @param n    points; 0 is allowed (then the arrays may be NULL)
+ * @param xyz  3 n doubles, m (finite)
+ * @param[out] uvw  3 n doubles, m/s; may not overlap xyz
+ */
+DW_API dw_status dw_sim_velocity(const dw_sim* sim, size_t n, const double* xyz, double* uvw);
+/**@}*/
+
+/* ---------------------------------------------------------------------------------------- */
+/** @name Dust
+ * A case without a [dust] table has no clusters: the counts, the ledger and the
+ * concentrations are all zero.
+ */
+/**@{*/
+
+/** The number of dust clusters in the domain now (resting ones included). */
+DW_API dw_status dw_sim_cluster_count(const dw_sim* sim, size_t* count);
+/**
+ * Copies every cluster into the caller's arrays, in the library's slot order (which changes
+ * as clusters leave). Any array may be NULL to skip it.
+ * @param capacity  length of each array given; if smaller than dw_sim_cluster_count(),
+ *                  DW_ERR_ARGUMENT and nothing is written
+ * @param[out] x,y,z     position, m
+ * @param[out] u,v,w     velocity, m/s
+ * @param[out] diameter  grain diameter, m
+ * @param[out] weight    real grains the cluster stands for (0 for a tracer)
+ * @param[out] state     ::dw_cluster_state
+ */
+DW_API dw_status dw_sim_export_clusters(const dw_sim* sim, size_t capacity, double* x, double* y,
+                                        double* z, double* u, double* v, double* w,
+                                        double* diameter, double* weight, int* state);
+/**
+ * Where the dust mass is, kg: initially, resting (bed and deposited), mobilised (boundary
+ * layer and airborne) and gone out of the domain. resting + mobilised + exited = initial up
+ * to rounding.
+ */
+DW_API dw_status dw_sim_ledger(const dw_sim* sim, double* initial_kg, double* resting_kg,
+                               double* mobilised_kg, double* exited_kg);
+/** Events since t = 0: lift-offs from rest, depositions, exits from the domain. */
+DW_API dw_status dw_sim_event_counts(const dw_sim* sim, int64_t* entrainments,
+                                     int64_t* depositions, int64_t* exits);
+/**
+ * Dust mass concentration at n points, kg/m^3: the mass of the mobilised clusters (boundary
+ * layer and airborne; resting ones are ground, not air) whose centres lie within `radius_m`
+ * of the point, divided by the volume of the part of that sphere above the ground (the whole
+ * sphere 4/3 pi r^3 when z >= r). It is a box-filter estimate: noisy where few clusters fall
+ * inside, smooth but blurred for a large radius. Cost: O(n x clusters).
+ * @param radius_m  sampling radius, (0, 1e4] m
+ * @param n         points; 0 is allowed
+ * @param xyz       3 n doubles, m, each z >= 0
+ * @param[out] concentration_kg_m3  n doubles
+ */
+DW_API dw_status dw_sim_dust_concentration(const dw_sim* sim, double radius_m, size_t n,
+                                           const double* xyz, double* concentration_kg_m3);
+/**@}*/
+
+/* ---------------------------------------------------------------------------------------- */
+/** @name Events */
+/**@{*/
+
+/**
+ * Registers `fn` for the event kinds in `mask` (bits of ::dw_event_kind, DW_EVENT_ALL for
+ * every kind), replacing any earlier callback; fn == NULL (or mask == 0) removes it. The
+ * events are counted per internal step (see ::dw_event_fn), not one call per cluster.
+ * @return DW_ERR_ARGUMENT for bits outside DW_EVENT_ALL.
+ */
+DW_API dw_status dw_sim_set_event_callback(dw_sim* sim, unsigned mask, dw_event_fn fn,
+                                           void* user_data);
+/**@}*/
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* DUSTWAKE_H */
