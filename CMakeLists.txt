@@ -11,6 +11,7 @@ endif()
 
 option(DUSTWAKE_BUILD_TESTS "Build the doctest suite" ON)
 option(DUSTWAKE_BUILD_CLI "Build the dustwake command-line program" ON)
+option(DUSTWAKE_BUILD_EXAMPLES "Build the C (and Fortran) frame-loop examples" ON)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -91,6 +92,16 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
   set_target_properties(dustwake_c PROPERTIES LINK_DEPENDS ${DUSTWAKE_C_MAP})
 endif()
 
+# The C example: C99 that includes only dustwake.h, warnings as errors, so that the header
+# stays plain C.
+if(DUSTWAKE_BUILD_EXAMPLES)
+  add_executable(c_frame_loop examples/c_frame_loop.c)
+  set_target_properties(c_frame_loop PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                        C_EXTENSIONS OFF)
+  target_compile_options(c_frame_loop PRIVATE -Wall -Wextra -pedantic -Werror)
+  target_link_libraries(c_frame_loop PRIVATE dustwake_c)
+endif()
+
 if(DUSTWAKE_BUILD_CLI)
   file(GLOB DUSTWAKE_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
   add_executable(dustwake_cli ${DUSTWAKE_CLI_SOURCES})
@@ -123,7 +134,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dustwakeConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/dustwakeConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dustwake)
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dustwake/examples
-        FILES_MATCHING PATTERN "*.toml" PATTERN "*.md")
+        FILES_MATCHING PATTERN "*.toml" PATTERN "*.md" PATTERN "*.c")
 
 if(DUSTWAKE_BUILD_TESTS)
   enable_testing()

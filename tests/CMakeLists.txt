@@ -32,3 +32,11 @@ add_test(NAME capi_symbols
           -P ${CMAKE_CURRENT_SOURCE_DIR}/capi/check_symbols.cmake)
 set_tests_properties(capi_symbols PROPERTIES LABELS capi TIMEOUT 60)
 
+# The frame-loop examples on the short case: 0.5 s of 60 Hz frames; any failed call (or a
+# non-finite number in the table) fails the test.
+if(DUSTWAKE_BUILD_EXAMPLES)
+  add_test(NAME capi_c_frame_loop
+    COMMAND c_frame_loop ${PROJECT_SOURCE_DIR}/examples/frame_loop.toml 0.5)
+  set_tests_properties(capi_c_frame_loop PROPERTIES LABELS capi TIMEOUT 120
+                       FAIL_REGULAR_EXPRESSION "nan|NaN")
+endif()
