@@ -12,6 +12,7 @@ endif()
 option(DUSTWAKE_BUILD_TESTS "Build the doctest suite" ON)
 option(DUSTWAKE_BUILD_CLI "Build the dustwake command-line program" ON)
 option(DUSTWAKE_BUILD_EXAMPLES "Build the C (and Fortran) frame-loop examples" ON)
+option(DUSTWAKE_BUILD_FORTRAN "Build the Fortran module and example if a Fortran compiler is found" ON)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -102,6 +103,36 @@ if(DUSTWAKE_BUILD_EXAMPLES)
   target_link_libraries(c_frame_loop PRIVATE dustwake_c)
 endif()
 
+# Fortran: the module over the C API (capi/dustwake.f90) and its example, only where CMake
+# finds a Fortran compiler. The module is installed as source, to be compiled by the user's
+# own compiler (module files are not portable between compilers or their versions).
+set(DUSTWAKE_HAVE_FORTRAN OFF)
+if(DUSTWAKE_BUILD_FORTRAN)
+  include(CheckLanguage)
+  check_language(Fortran)
+  if(CMAKE_Fortran_COMPILER)
+    enable_language(Fortran)
+    set(DUSTWAKE_HAVE_FORTRAN ON)
+    add_library(dustwake_fortran STATIC capi/dustwake.f90)
+    set_target_properties(dustwake_fortran PROPERTIES
+                          Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fortran)
+    target_include_directories(dustwake_fortran PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/fortran)
+    target_link_libraries(dustwake_fortran PUBLIC dustwake_c)
+    if(CMAKE_Fortran_COMPILER_ID STREQUAL "GNU")
+      # Standard Fortran 2008 at most (the module itself needs only Fortran 2003).
+      set(DUSTWAKE_FORTRAN_FLAGS -std=f2008 -Wall -Wextra -pedantic -Werror)
+      target_compile_options(dustwake_fortran PRIVATE ${DUSTWAKE_FORTRAN_FLAGS})
+    endif()
+    if(DUSTWAKE_BUILD_EXAMPLES)
+      add_executable(fortran_frame_loop examples/fortran_frame_loop.f90)
+      target_link_libraries(fortran_frame_loop PRIVATE dustwake_fortran)
+      target_compile_options(fortran_frame_loop PRIVATE ${DUSTWAKE_FORTRAN_FLAGS})
+    endif()
+  else()
+    message(STATUS "dustwake: no Fortran compiler; the Fortran module and example are not built")
+  endif()
+endif()
+
 if(DUSTWAKE_BUILD_CLI)
   file(GLOB DUSTWAKE_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
   add_executable(dustwake_cli ${DUSTWAKE_CLI_SOURCES})
@@ -123,6 +154,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/include/dustwake/version.hpp
 install(FILES capi/dustwake.h ${CMAKE_CURRENT_BINARY_DIR}/generated/capi/dustwake_export.h
               ${CMAKE_CURRENT_BINARY_DIR}/generated/capi/dustwake_version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES capi/dustwake.f90 DESTINATION ${CMAKE_INSTALL_DATADIR}/dustwake/fortran)
 install(EXPORT dustwakeTargets NAMESPACE dustwake::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dustwake)
 configure_package_config_file(cmake/dustwakeConfig.cmake.in
@@ -134,7 +166,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dustwakeConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/dustwakeConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dustwake)
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dustwake/examples
-        FILES_MATCHING PATTERN "*.toml" PATTERN "*.md" PATTERN "*.c")
+        FILES_MATCHING PATTERN "*.toml" PATTERN "*.md" PATTERN "*.c" PATTERN "*.f90")
 
 if(DUSTWAKE_BUILD_TESTS)
   enable_testing()

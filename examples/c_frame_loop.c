@@ -1,10 +1,11 @@
 /* A flight simulator's frame loop over dustwake's C API: step the rotor at 60 Hz and read, each
- * frame, the thrust, the air velocity under the hub and the number of dust clusters.
+ * frame, the thrust, the air velocity under the hub and the number of dust clusters; an event
+ * callback counts the dust events (lift-offs, depositions, exits).
  *
  *   c_frame_loop CASE.toml [SECONDS]      (SECONDS defaults to 0.5)
  *
  * Prints one table row per frame and exits non-zero (with the library's message) as soon as
- * any call fails. Plain C99 that includes only dustwake.h: it is built with -std=c99
+ * any call fails, or if the callback did not see every event the counters hold. Plain C99 that includes only dustwake.h: it is built with -std=c99
  * -Wall -Wextra -pedantic -Werror to keep the header free of C++. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,8 +20,8 @@ static int check(dw_status status, const dw_sim* sim, const char* what) {
   return 0;
 }
 
-/* Counts the entrainment events the library reports (user_data is the running total). */
-static int on_entrainment(int kind, int64_t count, double time_s, void* user_data) {
+/* Counts the events the library reports (user_data is the running total). */
+static int on_event(int kind, int64_t count, double time_s, void* user_data) {
   (void)kind;
   (void)time_s;
   *(int64_t*)user_data += count;
@@ -30,7 +31,7 @@ static int on_entrainment(int kind, int64_t count, double time_s, void* user_dat
 int main(int argc, char** argv) {
   const double frame_s = 1.0 / 60.0;
   double seconds = 0.5, hub[3], hub_velocity[3], internal_s = 0.0, collective = 0.0;
-  int64_t entrained = 0;
+  int64_t events = 0, entrainments = 0, depositions = 0, exits = 0;
   long frame, frames;
   dw_sim* sim = NULL;
 
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (!check(dw_sim_create_from_file(argv[1], &sim), NULL, "create")) return 1;
-  if (!check(dw_sim_set_event_callback(sim, DW_EVENT_ENTRAINMENT, on_entrainment, &entrained),
+  if (!check(dw_sim_set_event_callback(sim, DW_EVENT_ALL, on_event, &events),
              sim, "set_event_callback") ||
       !check(dw_sim_internal_step(sim, &internal_s), sim, "internal_step") ||
       !check(dw_sim_collective(sim, 0, &collective), sim, "collective") ||
@@ -56,7 +57,7 @@ int main(int argc, char** argv) {
   printf("dustwake %s, internal step %.5f s, frame %.5f s, collective %.3f deg\n",
          dw_version_string(), internal_s, frame_s, collective);
   printf("%6s %8s %8s %11s %9s %11s %9s %10s\n", "frame", "t_s", "sim_t_s", "thrust_N", "CT",
-         "w_mid_mps", "clusters", "entrained");
+         "w_mid_mps", "clusters", "events");
 
   frames = (long)(seconds / frame_s + 0.5);
   for (frame = 1; frame <= frames; ++frame) {
@@ -80,8 +81,15 @@ int main(int argc, char** argv) {
         return 1;
       }
       printf("%6ld %8.4f %8.4f %11.1f %9.6f %11.3f %9lu %10lld\n", frame, t, sim_t, thrust, ct,
-             uvw[2], (unsigned long)clusters, (long long)entrained);
+             uvw[2], (unsigned long)clusters, (long long)events);
     }
   }
-  return check(dw_sim_destroy(sim), NULL, "destroy") ? 0 : 1;
+  if (!check(dw_sim_event_counts(sim, &entrainments, &depositions, &exits), sim, "event_counts")) {
+    dw_sim_destroy(sim);
+    return 1;
+  }
+  printf("events: %lld lift-offs, %lld depositions, %lld exits; the callback saw %lld\n",
+         (long long)entrainments, (long long)depositions, (long long)exits, (long long)events);
+  if (!check(dw_sim_destroy(sim), NULL, "destroy")) return 1;
+  return events == entrainments + depositions + exits ? 0 : 1;
 }

@@ -7,9 +7,10 @@ set -euo pipefail
 
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-# Everything the build needs. OpenMP (libgomp) comes with g++ in build-essential.
+# Everything the build needs. OpenMP (libgomp) comes with g++ in build-essential; gfortran
+# builds the Fortran module and example (the rest builds without it).
 packages=(build-essential cmake libeigen3-dev libsundials-dev libboost-dev doctest-dev
-          libtomlplusplus-dev)
+          libtomlplusplus-dev gfortran)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -39,4 +39,10 @@ if(DUSTWAKE_BUILD_EXAMPLES)
     COMMAND c_frame_loop ${PROJECT_SOURCE_DIR}/examples/frame_loop.toml 0.5)
   set_tests_properties(capi_c_frame_loop PROPERTIES LABELS capi TIMEOUT 120
                        FAIL_REGULAR_EXPRESSION "nan|NaN")
+  if(DUSTWAKE_HAVE_FORTRAN)
+    add_test(NAME capi_fortran_frame_loop
+      COMMAND fortran_frame_loop ${PROJECT_SOURCE_DIR}/examples/frame_loop.toml 0.5)
+    set_tests_properties(capi_fortran_frame_loop PROPERTIES LABELS capi TIMEOUT 120
+                         FAIL_REGULAR_EXPRESSION "nan|NaN")
+  endif()
 endif()

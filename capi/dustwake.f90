@@ -1,0 +1,281 @@
+! dustwake: the Fortran 2003 binding of dustwake's C API (capi/dustwake.h).
+!
+! One interface per C function, bound by name with iso_c_binding (no name-mangled symbols), so
+! the meaning, units and statuses of every argument are those of dustwake.h. Compile this file
+! with your own compiler and link libdustwake_c.
+!   - the handle is a type(c_ptr); statuses are integer(c_int) and compare with the DW_*
+!     parameters below; rotor indices are 0-based, as in C;
+!   - points are real(c_double) arrays of 3*n values (x1, y1, z1, x2, ...): a (3, n) array
+!     passes as it is;
+!   - strings: the wrappers dw_sim_create_from_string_f and dw_sim_create_from_file_f take a
+!     character(len=*) (its length is explicit; trailing blanks of a file name are dropped) and
+!     dw_last_error_f returns the message as a character(len=:), allocatable;
+!   - dw_sim_export_clusters takes type(c_ptr) arrays so that any may be c_null_ptr: pass
+!     c_loc(x) of a real(c_double), target array (or an integer(c_int) array for state);
+!   - callbacks: a bind(c) function matching dw_event_fn, passed with c_funloc.
+module dustwake
+  use, intrinsic :: iso_c_binding
+  implicit none
+  private :: c_string
+
+  ! dw_status (dustwake.h: DW_STATUS_LIST)
+  integer(c_int), parameter :: DW_OK = 0, DW_DISCARD = 1, DW_ERR_NULL = -1, &
+                               DW_ERR_ARGUMENT = -2, DW_ERR_CASE = -3, DW_ERR_STATE = -4, &
+                               DW_ERR_NUMERICAL = -5, DW_ERR_STOPPED_BY_CALLBACK = -6, &
+                               DW_ERR_IO = -7, DW_ERR_MEMORY = -8, DW_ERR_INTERNAL = -9
+  ! dw_cluster_state
+  integer(c_int), parameter :: DW_CLUSTER_BED = 0, DW_CLUSTER_BOUNDARY_LAYER = 1, &
+                               DW_CLUSTER_AIRBORNE = 2, DW_CLUSTER_DEPOSITED = 3
+  ! dw_event_kind bits
+  integer(c_int), parameter :: DW_EVENT_ENTRAINMENT = 1, DW_EVENT_DEPOSITION = 2, &
+                               DW_EVENT_EXIT = 4, DW_EVENT_ALL = 7
+
+  interface
+    integer(c_int) function dw_version_number() bind(c, name="dw_version_number")
+      import :: c_int
+    end function
+
+    type(c_ptr) function dw_version_string() bind(c, name="dw_version_string")
+      import :: c_ptr
+    end function
+
+    type(c_ptr) function dw_status_string(status) bind(c, name="dw_status_string")
+      import :: c_ptr, c_int
+      integer(c_int), value :: status
+    end function
+
+    type(c_ptr) function dw_last_error(sim) bind(c, name="dw_last_error")
+      import :: c_ptr
+      type(c_ptr), value :: sim
+    end function
+
+    integer(c_int) function dw_sim_create_from_string(toml, sim) &
+        bind(c, name="dw_sim_create_from_string")
+      import :: c_int, c_ptr, c_char
+      character(kind=c_char), dimension(*), intent(in) :: toml  ! NUL-terminated
+      type(c_ptr), intent(out) :: sim
+    end function
+
+    integer(c_int) function dw_sim_create_from_file(path, sim) &
+        bind(c, name="dw_sim_create_from_file")
+      import :: c_int, c_ptr, c_char
+      character(kind=c_char), dimension(*), intent(in) :: path  ! NUL-terminated
+      type(c_ptr), intent(out) :: sim
+    end function
+
+    integer(c_int) function dw_sim_destroy(sim) bind(c, name="dw_sim_destroy")
+      import :: c_int, c_ptr
+      type(c_ptr), value :: sim
+    end function
+
+    integer(c_int) function dw_sim_step(sim, dt_s) bind(c, name="dw_sim_step")
+      import :: c_int, c_ptr, c_double
+      type(c_ptr), value :: sim
+      real(c_double), value :: dt_s
+    end function
+
+    integer(c_int) function dw_sim_advance_to(sim, t_s) bind(c, name="dw_sim_advance_to")
+      import :: c_int, c_ptr, c_double
+      type(c_ptr), value :: sim
+      real(c_double), value :: t_s
+    end function
+
+    integer(c_int) function dw_sim_time(sim, t_s) bind(c, name="dw_sim_time")
+      import :: c_int, c_ptr, c_double
+      type(c_ptr), value :: sim
+      real(c_double), intent(out) :: t_s
+    end function
+
+    integer(c_int) function dw_sim_requested_time(sim, t_s) bind(c, name="dw_sim_requested_time")
+      import :: c_int, c_ptr, c_double
+      type(c_ptr), value :: sim
+      real(c_double), intent(out) :: t_s
+    end function
+
+    integer(c_int) function dw_sim_internal_step(sim, dt_s) bind(c, name="dw_sim_internal_step")
+      import :: c_int, c_ptr, c_double
+      type(c_ptr), value :: sim
+      real(c_double), intent(out) :: dt_s
+    end function
+
+    integer(c_int) function dw_sim_rotor_count(sim, count) bind(c, name="dw_sim_rotor_count")
+      import :: c_int, c_ptr, c_size_t
+      type(c_ptr), value :: sim
+      integer(c_size_t), intent(out) :: count
+    end function
+
+    integer(c_int) function dw_sim_rotor_loads(sim, rotor, thrust_N, torque_Nm, power_W, CT) &
+        bind(c, name="dw_sim_rotor_loads")
+      import :: c_int, c_ptr, c_size_t, c_double
+      type(c_ptr), value :: sim
+      integer(c_size_t), value :: rotor
+      real(c_double), intent(out) :: thrust_N, torque_Nm, power_W, CT
+    end function
+
+    integer(c_int) function dw_sim_set_collective(sim, rotor, collective_deg) &
+        bind(c, name="dw_sim_set_collective")
+      import :: c_int, c_ptr, c_size_t, c_double
+      type(c_ptr), value :: sim
+      integer(c_size_t), value :: rotor
+      real(c_double), value :: collective_deg
+    end function
+
+    integer(c_int) function dw_sim_collective(sim, rotor, collective_deg) &
+        bind(c, name="dw_sim_collective")
+      import :: c_int, c_ptr, c_size_t, c_double
+      type(c_ptr), value :: sim
+      integer(c_size_t), value :: rotor
+      real(c_double), intent(out) :: collective_deg
+    end function
+
+    integer(c_int) function dw_sim_set_hub_motion(sim, rotor, position_m, velocity_mps) &
+        bind(c, name="dw_sim_set_hub_motion")
+      import :: c_int, c_ptr, c_size_t, c_double
+      type(c_ptr), value :: sim
+      integer(c_size_t), value :: rotor
+      real(c_double), dimension(3), intent(in) :: position_m, velocity_mps
+    end function
+
+    integer(c_int) function dw_sim_hub_motion(sim, rotor, position_m, velocity_mps) &
+        bind(c, name="dw_sim_hub_motion")
+      import :: c_int, c_ptr, c_size_t, c_double
+      type(c_ptr), value :: sim
+      integer(c_size_t), value :: rotor
+      real(c_double), dimension(3), intent(out) :: position_m, velocity_mps
+    end function
+
+    integer(c_int) function dw_sim_set_rpm(sim, rotor, rpm) bind(c, name="dw_sim_set_rpm")
+      import :: c_int, c_ptr, c_size_t, c_double
+      type(c_ptr), value :: sim
+      integer(c_size_t), value :: rotor
+      real(c_double), value :: rpm
+    end function
+
+    integer(c_int) function dw_sim_rpm(sim, rotor, rpm) bind(c, name="dw_sim_rpm")
+      import :: c_int, c_ptr, c_size_t, c_double
+      type(c_ptr), value :: sim
+      integer(c_size_t), value :: rotor
+      real(c_double), intent(out) :: rpm
+    end function
+
+    integer(c_int) function dw_sim_velocity(sim, n, xyz, uvw) bind(c, name="dw_sim_velocity")
+      import :: c_int, c_ptr, c_size_t, c_double
+      type(c_ptr), value :: sim
+      integer(c_size_t), value :: n
+      real(c_double), dimension(*), intent(in) :: xyz   ! 3*n, m
+      real(c_double), dimension(*), intent(out) :: uvw  ! 3*n, m/s
+    end function
+
+    integer(c_int) function dw_sim_cluster_count(sim, count) bind(c, name="dw_sim_cluster_count")
+      import :: c_int, c_ptr, c_size_t
+      type(c_ptr), value :: sim
+      integer(c_size_t), intent(out) :: count
+    end function
+
+    integer(c_int) function dw_sim_export_clusters(sim, capacity, x, y, z, u, v, w, diameter, &
+                                                   weight, state) &
+        bind(c, name="dw_sim_export_clusters")
+      import :: c_int, c_ptr, c_size_t
+      type(c_ptr), value :: sim
+      integer(c_size_t), value :: capacity
+      type(c_ptr), value :: x, y, z, u, v, w, diameter, weight, state
+    end function
+
+    integer(c_int) function dw_sim_ledger(sim, initial_kg, resting_kg, mobilised_kg, exited_kg) &
+        bind(c, name="dw_sim_ledger")
+      import :: c_int, c_ptr, c_double
+      type(c_ptr), value :: sim
+      real(c_double), intent(out) :: initial_kg, resting_kg, mobilised_kg, exited_kg
+    end function
+
+    integer(c_int) function dw_sim_event_counts(sim, entrainments, depositions, exits) &
+        bind(c, name="dw_sim_event_counts")
+      import :: c_int, c_ptr, c_int64_t
+      type(c_ptr), value :: sim
+      integer(c_int64_t), intent(out) :: entrainments, depositions, exits
+    end function
+
+    integer(c_int) function dw_sim_dust_concentration(sim, radius_m, n, xyz, concentration) &
+        bind(c, name="dw_sim_dust_concentration")
+      import :: c_int, c_ptr, c_size_t, c_double
+      type(c_ptr), value :: sim
+      real(c_double), value :: radius_m
+      integer(c_size_t), value :: n
+      real(c_double), dimension(*), intent(in) :: xyz             ! 3*n, m
+      real(c_double), dimension(*), intent(out) :: concentration  ! n, kg/m^3
+    end function
+
+    ! fn: c_funloc of a function
+    !   integer(c_int) function f(kind, count, time_s, user_data) bind(c)
+    !     integer(c_int), value :: kind; integer(c_int64_t), value :: count
+    !     real(c_double), value :: time_s; type(c_ptr), value :: user_data
+    ! or c_null_funptr to remove the callback.
+    integer(c_int) function dw_sim_set_event_callback(sim, mask, fn, user_data) &
+        bind(c, name="dw_sim_set_event_callback")
+      import :: c_int, c_ptr, c_funptr
+      type(c_ptr), value :: sim
+      integer(c_int), value :: mask  ! unsigned in C; the bits are < 8
+      type(c_funptr), value :: fn
+      type(c_ptr), value :: user_data
+    end function
+  end interface
+
+contains
+
+  ! A NUL-terminated C string's text as a Fortran string ("" for a null pointer).
+  function c_string(p) result(s)
+    type(c_ptr), intent(in) :: p
+    character(len=:), allocatable :: s
+    character(kind=c_char), dimension(:), pointer :: chars
+    integer :: n
+    interface
+      integer(c_size_t) function strlen(str) bind(c, name="strlen")
+        import :: c_ptr, c_size_t
+        type(c_ptr), value :: str
+      end function
+    end interface
+    if (.not. c_associated(p)) then
+      s = ""
+      return
+    end if
+    n = int(strlen(p))
+    call c_f_pointer(p, chars, [n])
+    allocate(character(len=n) :: s)
+    s = transfer(chars(1:n), s)
+  end function
+
+  !> dw_sim_create_from_string with a Fortran string (its whole length is the case text).
+  integer(c_int) function dw_sim_create_from_string_f(toml, sim) result(status)
+    character(len=*), intent(in) :: toml
+    type(c_ptr), intent(out) :: sim
+    status = dw_sim_create_from_string(toml // c_null_char, sim)
+  end function
+
+  !> dw_sim_create_from_file with a Fortran string (trailing blanks dropped).
+  integer(c_int) function dw_sim_create_from_file_f(path, sim) result(status)
+    character(len=*), intent(in) :: path
+    type(c_ptr), intent(out) :: sim
+    status = dw_sim_create_from_file(trim(path) // c_null_char, sim)
+  end function
+
+  !> dw_last_error as a Fortran string (sim may be c_null_ptr: the thread's last message).
+  function dw_last_error_f(sim) result(message)
+    type(c_ptr), intent(in) :: sim
+    character(len=:), allocatable :: message
+    message = c_string(dw_last_error(sim))
+  end function
+
+  !> dw_status_string as a Fortran string.
+  function dw_status_string_f(status) result(message)
+    integer(c_int), intent(in) :: status
+    character(len=:), allocatable :: message
+    message = c_string(dw_status_string(status))
+  end function
+
+  !> dw_version_string as a Fortran string.
+  function dw_version_string_f() result(version)
+    character(len=:), allocatable :: version
+    version = c_string(dw_version_string())
+  end function
+
+end module dustwake
