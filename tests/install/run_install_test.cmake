@@ -36,8 +36,10 @@ endfunction()
 run_step(install ${CMAKE_COMMAND} --install ${DUSTWAKE_BUILD_DIR} --prefix ${prefix}
          ${config_args})
 
+include(GNUInstallDirs)
 set(configure_args -S ${CONSUMER_SOURCE_DIR} -B ${consumer_build}
-    -DCMAKE_PREFIX_PATH=${prefix})
+    -DCMAKE_PREFIX_PATH=${prefix}
+    -DDUSTWAKE_SHARE_DIR=${prefix}/${CMAKE_INSTALL_DATADIR}/dustwake)
 if(DEFINED GENERATOR AND NOT "${GENERATOR}" STREQUAL "")
   list(APPEND configure_args -G ${GENERATOR})
 endif()
@@ -60,3 +62,19 @@ message(STATUS "install test: ${step_output}")
 if(NOT step_output MATCHES "dustwake ${EXPECTED_VERSION}:")
   message(FATAL_ERROR "install test: installed version.hpp does not say ${EXPECTED_VERSION}")
 endif()
+
+# The installed examples: three 60 Hz frames of the installed short case.
+set(short_case ${prefix}/${CMAKE_INSTALL_DATADIR}/dustwake/examples/frame_loop.toml)
+foreach(example c_frame_loop fortran_frame_loop)
+  find_program(${example}_exe ${example} PATHS ${consumer_build} ${consumer_build}/${CONFIG}
+               NO_DEFAULT_PATH)
+  if(NOT ${example}_exe)
+    if(example STREQUAL "c_frame_loop")
+      message(FATAL_ERROR "install test: c_frame_loop not found in ${consumer_build}")
+    endif()
+    message(STATUS "install test: no ${example} (no Fortran compiler)")
+    continue()
+  endif()
+  run_step(${example} ${${example}_exe} ${short_case} 0.05)
+  message(STATUS "install test: ${step_output}")
+endforeach()
