@@ -219,6 +219,7 @@ DW_API dw_status dw_sim_collective(const dw_sim* sim, size_t rotor, double* coll
  * attitude stays level (shaft along +z): tilting it is not supported by this version. A
  * position that jumps away from the path of the previous call moves the blades at once and
  * stretches only the newest wake cell, so feed positions consistent with the velocities.
+ * The dust bed and the dust domain stay where the case put them.
  * @return DW_ERR_ARGUMENT for a non-finite value or, with ground images, position z <= 0.
  */
 DW_API dw_status dw_sim_set_hub_motion(dw_sim* sim, size_t rotor, const double position_m[3],
