@@ -10,6 +10,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -299,9 +300,11 @@ bool internal_step(dw_sim& s) {
 
 void advance_to(dw_sim& s, double target) {
   require_finite(target, "t_s");
-  if (target < s.requested_s)
+  // A target a rounding error behind (a host's k/60 against its sum of 1/60s) is "now".
+  if (target < s.requested_s - kTimeSlack_s)
     fail(DW_ERR_ARGUMENT, "t_s = " + number(target) + " s is before the requested time " +
                               number(s.requested_s) + " s: time only goes forward");
+  target = std::max(target, s.requested_s);
   const long steps = steps_until(*s.sim, target);
   check_hubs_above_ground(s, steps);
   const ThreadScope threads(s.held.run.threads);

@@ -166,7 +166,8 @@ DW_API dw_status dw_sim_destroy(dw_sim* sim);
  */
 DW_API dw_status dw_sim_step(dw_sim* sim, double dt_s);
 /**
- * Sets the requested time to t_s (finite, >= the requested time now, s) and takes the
+ * Sets the requested time to t_s (finite, s; not before the requested time now, though up to
+ * 1e-9 s before it counts as the requested time itself) and takes the
  * internal steps described above (possibly none). Before stepping it checks that every hub
  * stays above the ground (z > 0, when the case has ground images) at the start of each step
  * it would take; if not it returns DW_ERR_ARGUMENT and changes nothing.

@@ -361,9 +361,15 @@ TEST_CASE("capi: a caller's dt maps to whole internal steps with the remainder c
   const double t0 = sim_time(sim);
   REQUIRE(dw_sim_advance_to(sim, t0 + 3.0 * dt) == DW_OK);
   CHECK(sim_time(sim) == doctest::Approx(t0 + 3.0 * dt).epsilon(1e-13));
-  // The same target again is allowed and takes no step.
-  REQUIRE(dw_sim_advance_to(sim, requested_time(sim)) == DW_OK);
+  // The same target again is allowed and takes no step, and so is one a rounding error
+  // behind; a real step back is refused.
+  const double req = requested_time(sim);
+  REQUIRE(dw_sim_advance_to(sim, req) == DW_OK);
   CHECK(sim_time(sim) == doctest::Approx(t0 + 3.0 * dt).epsilon(1e-13));
+  REQUIRE(dw_sim_advance_to(sim, req - 1e-12) == DW_OK);
+  CHECK(requested_time(sim) == req);
+  CHECK(dw_sim_advance_to(sim, req - 1e-6) == DW_ERR_ARGUMENT);
+  CHECK(contains(dw_last_error(sim), "time only goes forward"));
   // Less than a step: nothing moves but the requested time.
   REQUIRE(dw_sim_step(sim, 0.25 * dt) == DW_OK);
   CHECK(sim_time(sim) == doctest::Approx(t0 + 3.0 * dt).epsilon(1e-13));
