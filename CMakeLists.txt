@@ -12,6 +12,8 @@ endif()
 option(DUSTWAKE_BUILD_TESTS "Build the doctest suite" ON)
 option(DUSTWAKE_BUILD_CLI "Build the dustwake command-line program" ON)
 option(DUSTWAKE_BUILD_BENCH "Build the benchmarks in bench/ (needs Google Benchmark)" OFF)
+option(DUSTWAKE_BUILD_EXAMPLES "Build the C (and Fortran) frame-loop examples" ON)
+option(DUSTWAKE_BUILD_FORTRAN "Build the Fortran module and example if a Fortran compiler is found" ON)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -33,13 +35,28 @@ configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/includ
 
 file(GLOB_RECURSE DUSTWAKE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER DUSTWAKE_SOURCES EXCLUDE REGEX "/src/cli/")
-add_library(dustwake SHARED ${DUSTWAKE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/default_case.cpp)
 # The Biot-Savart loops vectorise only where sqrt need not set errno and both arms of the
 # kernel's selects may be computed (no floating-point traps are enabled): GCC otherwise keeps
 # them scalar (3.3 times slower with AVX2). Neither option changes a value (no reassociation);
 # only the vector reduction's order of summation differs from the scalar loop's.
 set_source_files_properties(src/field/tree_field.cpp src/field/direct_sum.cpp PROPERTIES
                             COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+# The engine is compiled once, into an object library that both shared libraries take: the
+# C++ library dustwake (which exports its C++ symbols) and the C API's dustwake_c (which
+# exports only dw_*).
+add_library(dustwake_objects OBJECT ${DUSTWAKE_SOURCES}
+            ${CMAKE_CURRENT_BINARY_DIR}/generated/default_case.cpp)
+set_target_properties(dustwake_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(dustwake_objects
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/generated/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(dustwake_objects PRIVATE ${DUSTWAKE_WARNINGS})
+target_link_libraries(dustwake_objects
+  PUBLIC Eigen3::Eigen
+  PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared tomlplusplus::tomlplusplus
+          Boost::headers OpenMP::OpenMP_CXX)
+
+add_library(dustwake SHARED $<TARGET_OBJECTS:dustwake_objects>)
 add_library(dustwake::dustwake ALIAS dustwake)
 set_target_properties(dustwake PROPERTIES POSITION_INDEPENDENT_CODE ON
                       VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
@@ -48,11 +65,80 @@ target_include_directories(dustwake
          $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_compile_options(dustwake PRIVATE ${DUSTWAKE_WARNINGS})
 target_link_libraries(dustwake
   PUBLIC Eigen3::Eigen
   PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared tomlplusplus::tomlplusplus
-          Boost::headers OpenMP::OpenMP_CXX)
+          OpenMP::OpenMP_CXX)
+
+# The C API (capi/): its own shared library, so that only dw_* symbols are exported. The
+# wrapper is compiled with hidden visibility and DW_API on each dw_* function; the engine's
+# objects keep default visibility (libdustwake.so needs it), so a linker version script makes
+# everything but dw_* local in this library.
+include(GenerateExportHeader)
+configure_file(capi/dustwake_version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/capi/dustwake_version.h @ONLY)
+add_library(dustwake_c SHARED capi/dustwake.cpp $<TARGET_OBJECTS:dustwake_objects>)
+add_library(dustwake::dustwake_c ALIAS dustwake_c)
+generate_export_header(dustwake_c BASE_NAME DW EXPORT_MACRO_NAME DW_API
+                       EXPORT_FILE_NAME ${CMAKE_CURRENT_BINARY_DIR}/generated/capi/dustwake_export.h)
+set_target_properties(dustwake_c PROPERTIES POSITION_INDEPENDENT_CODE ON
+                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(dustwake_c
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/capi>
+         $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated/capi>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/generated/include)
+target_compile_options(dustwake_c PRIVATE ${DUSTWAKE_WARNINGS})
+target_link_libraries(dustwake_c
+  PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared tomlplusplus::tomlplusplus
+          OpenMP::OpenMP_CXX)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
+  set(DUSTWAKE_C_MAP ${CMAKE_CURRENT_SOURCE_DIR}/capi/dustwake_c.map)
+  # --no-undefined: a C host links this library alone, so it must carry all it needs.
+  target_link_options(dustwake_c PRIVATE "LINKER:--version-script=${DUSTWAKE_C_MAP}"
+                      "LINKER:--no-undefined")
+  set_target_properties(dustwake_c PROPERTIES LINK_DEPENDS ${DUSTWAKE_C_MAP})
+endif()
+
+# The C example: C99 that includes only dustwake.h, warnings as errors, so that the header
+# stays plain C.
+if(DUSTWAKE_BUILD_EXAMPLES)
+  add_executable(c_frame_loop examples/c_frame_loop.c)
+  set_target_properties(c_frame_loop PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                        C_EXTENSIONS OFF)
+  target_compile_options(c_frame_loop PRIVATE -Wall -Wextra -pedantic -Werror)
+  target_link_libraries(c_frame_loop PRIVATE dustwake_c)
+endif()
+
+# Fortran: the module over the C API (capi/dustwake.f90) and its example, only where CMake
+# finds a Fortran compiler. The module is installed as source, to be compiled by the user's
+# own compiler (module files are not portable between compilers or their versions).
+set(DUSTWAKE_HAVE_FORTRAN OFF)
+if(DUSTWAKE_BUILD_FORTRAN)
+  include(CheckLanguage)
+  check_language(Fortran)
+  if(CMAKE_Fortran_COMPILER)
+    enable_language(Fortran)
+    set(DUSTWAKE_HAVE_FORTRAN ON)
+    add_library(dustwake_fortran STATIC capi/dustwake.f90)
+    set_target_properties(dustwake_fortran PROPERTIES
+                          Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fortran)
+    target_include_directories(dustwake_fortran PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/fortran)
+    target_link_libraries(dustwake_fortran PUBLIC dustwake_c)
+    if(CMAKE_Fortran_COMPILER_ID STREQUAL "GNU")
+      # Standard Fortran 2008 at most (the module itself needs only Fortran 2003).
+      set(DUSTWAKE_FORTRAN_FLAGS -std=f2008 -Wall -Wextra -pedantic -Werror)
+      target_compile_options(dustwake_fortran PRIVATE ${DUSTWAKE_FORTRAN_FLAGS})
+    endif()
+    if(DUSTWAKE_BUILD_EXAMPLES)
+      add_executable(fortran_frame_loop examples/fortran_frame_loop.f90)
+      target_link_libraries(fortran_frame_loop PRIVATE dustwake_fortran)
+      target_compile_options(fortran_frame_loop PRIVATE ${DUSTWAKE_FORTRAN_FLAGS})
+    endif()
+  else()
+    message(STATUS "dustwake: no Fortran compiler; the Fortran module and example are not built")
+  endif()
+endif()
 
 if(DUSTWAKE_BUILD_CLI)
   file(GLOB DUSTWAKE_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
@@ -65,13 +151,17 @@ if(DUSTWAKE_BUILD_CLI)
 endif()
 
 # Installed package: find_package(dustwake CONFIG) gives dustwake::dustwake.
-install(TARGETS dustwake EXPORT dustwakeTargets
+install(TARGETS dustwake dustwake_c EXPORT dustwakeTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/dustwake DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/include/dustwake/version.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dustwake)
+install(FILES capi/dustwake.h ${CMAKE_CURRENT_BINARY_DIR}/generated/capi/dustwake_export.h
+              ${CMAKE_CURRENT_BINARY_DIR}/generated/capi/dustwake_version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES capi/dustwake.f90 DESTINATION ${CMAKE_INSTALL_DATADIR}/dustwake/fortran)
 install(EXPORT dustwakeTargets NAMESPACE dustwake::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dustwake)
 configure_package_config_file(cmake/dustwakeConfig.cmake.in
@@ -83,7 +173,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dustwakeConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/dustwakeConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dustwake)
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dustwake/examples
-        FILES_MATCHING PATTERN "*.toml" PATTERN "*.md")
+        FILES_MATCHING PATTERN "*.toml" PATTERN "*.md" PATTERN "*.c" PATTERN "*.f90")
 
 if(DUSTWAKE_BUILD_TESTS)
   enable_testing()
