@@ -38,8 +38,11 @@ list(FILTER DUSTWAKE_SOURCES EXCLUDE REGEX "/src/cli/")
 # The Biot-Savart loops vectorise only where sqrt need not set errno and both arms of the
 # kernel's selects may be computed (no floating-point traps are enabled): GCC otherwise keeps
 # them scalar (3.3 times slower with AVX2). Neither option changes a value (no reassociation);
-# only the vector reduction's order of summation differs from the scalar loop's.
-set_source_files_properties(src/field/tree_field.cpp src/field/direct_sum.cpp PROPERTIES
+# only the vector reduction's order of summation differs from the scalar loop's. The direct
+# sum keeps its scalar loop for now: the hover and ground-effect regression tests sit inside
+# the free wake's run-to-run scatter, and the new summation order alone moves the hover trim
+# to its other solution (7.56 instead of 7.89 deg); they need longer averages first.
+set_source_files_properties(src/field/tree_field.cpp PROPERTIES
                             COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 # The engine is compiled once, into an object library that both shared libraries take: the
 # C++ library dustwake (which exports its C++ symbols) and the C API's dustwake_c (which

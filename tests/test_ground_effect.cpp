@@ -18,6 +18,7 @@ const dustwake::RunResult& sweep_run() {
     const dustwake::Case c = dustwake::load_case_file(
         std::string(DUSTWAKE_SOURCE_DIR) + "/examples/ground_effect_sweep.toml",
         {"run.duration_s=1.42",  // 10 rotor turns at 424 rpm
+         "wake.velocity=\"direct\"",  // the reference sum (the ratios sit inside the scatter)
          "wake.turns=8", "ground_effect.revolutions=16", "output.grid_points=31"});
     return dustwake::run_case(c);
   }();

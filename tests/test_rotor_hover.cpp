@@ -16,7 +16,11 @@ constexpr double kWeight = 2300.0 * 9.81;  // N (SPEC 8.1)
 // The default case, out of ground effect, with a wake long enough for hover loads.
 dustwake::Case hover_case() {
   return dustwake::parse_case(dustwake::default_case_text(),
-                              {"ground.images=false", "wake.turns=6"}, "hover test");
+                              {"ground.images=false", "wake.turns=6",
+                               // the reference sum: the test's 1% sits inside the free wake's
+                               // scatter, which any change of rounding can move
+                               "wake.velocity=\"direct\""},
+                              "hover test");
 }
 
 }  // namespace

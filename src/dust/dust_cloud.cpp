@@ -16,6 +16,18 @@ namespace {
 
 using dust::kOwenFactor;
 
+// Neumaier's compensated sum (Neumaier 1974): the ledger adds millions of cluster masses of
+// very different size, and a plain sum drifts by ~N eps relative, above SPEC 6's 1e-12.
+struct CompensatedSum {
+  double sum = 0.0, carry = 0.0;
+  void add(double x) {
+    const double t = sum + x;
+    carry += std::abs(sum) >= std::abs(x) ? (sum - t) + x : (x - t) + sum;
+    sum = t;
+  }
+  double value() const { return sum + carry; }
+};
+
 // What happened to one cluster in a step, gathered after the parallel update.
 enum Outcome : char { unchanged = 0, lifted = 1, deposited = 2, exited = 4 };
 
@@ -27,7 +39,7 @@ struct DustCloud::Impl {
   double t = 0.0;
   double delta = 0.0;
   DustCounters counters;
-  double exited_kg = 0.0;
+  CompensatedSum exited_kg;
   std::vector<double> exited_weight;  // per class: grains that left the domain
   double initial_kg = 0.0;
   std::vector<double> first_mobilised;  // per class, -1 until the first lift-off
@@ -41,7 +53,9 @@ struct DustCloud::Impl {
     first_mobilised.assign(cloud.classes.size(), -1.0);
     closest_lift_off.assign(cloud.classes.size(), -1.0);
     exited_weight.assign(cloud.classes.size(), 0.0);
-    for (std::size_t i = 0; i < cloud.store.size(); ++i) initial_kg += cloud.store.mass(i);
+    CompensatedSum initial;
+    for (std::size_t i = 0; i < cloud.store.size(); ++i) initial.add(cloud.store.mass(i));
+    initial_kg = initial.value();
   }
 
   // zeta of paper Eq. 17: a standard normal variate truncated to [-1, 1] (SPEC 2), by
@@ -234,7 +248,7 @@ void DustCloud::step(double dt, const AirVelocity& air) {
     if (outcome[i] & deposited) ++m.counters.depositions;
     if (outcome[i] & exited) {
       ++m.counters.exits;
-      m.exited_kg += s.mass(i);
+      m.exited_kg.add(s.mass(i));
       m.exited_weight[std::size_t(s.size_class[i])] += s.weight[i];
       keep[i] = 0;
       any_exit = true;
@@ -282,9 +296,12 @@ MassLedger DustCloud::ledger() const {
   const ClusterStore& s = m.cloud.store;
   MassLedger l;
   l.initial_kg = m.initial_kg;
-  l.exited_kg = m.exited_kg;
+  l.exited_kg = m.exited_kg.value();
+  CompensatedSum mobilised, resting;
   for (std::size_t i = 0; i < s.size(); ++i)
-    (is_mobilised(s.state[i]) ? l.mobilised_kg : l.resting_kg) += s.mass(i);
+    (is_mobilised(s.state[i]) ? mobilised : resting).add(s.mass(i));
+  l.mobilised_kg = mobilised.value();
+  l.resting_kg = resting.value();
   return l;
 }
 
