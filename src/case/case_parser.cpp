@@ -555,14 +555,9 @@ Case parse_case(const std::string& toml_text, const std::vector<std::string>& ov
   c.run = read_run(rep, root.subtable("run"));
   c.air = read_air(rep, root.subtable("air"));
   c.ground = read_ground(rep, root.subtable("ground"));  // first: hub height depends on images
-  if (const toml::node* rotors = root.raw("rotor")) {
-    const toml::array* arr = rotors->as_array();
-    const auto is_table = [](const toml::node& e) { return e.is_table(); };
-    if (!arr || !std::all_of(arr->begin(), arr->end(), is_table))
-      root.fail("rotor", *rotors, "expected an array of tables ([[rotor]])");
-    for (std::size_t i = 0; i < arr->size(); ++i)
-      c.rotors.push_back(read_rotor(rep, *arr->get(i)->as_table(), i, c.ground.images));
-  }
+  const std::vector<const toml::table*> rotors = root.table_array("rotor");
+  for (std::size_t i = 0; i < rotors.size(); ++i)
+    c.rotors.push_back(read_rotor(rep, *rotors[i], i, c.ground.images));
   c.wake = read_wake(rep, root.subtable("wake"));
   c.output = read_output(rep, root.subtable("output"));
   if (const toml::table* sweep = root.subtable("ground_effect"))
