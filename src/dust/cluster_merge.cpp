@@ -1,0 +1,216 @@
+// Velocity-coincidence merging of clusters (SPEC 6; the contract is in cluster_merge.hpp).
+//
+// One sweep: key every eligible cluster by (size class, state, spatial cell, diameter and
+// density bits, velocity cell), sort the keys (then id, for a strict order), and merge each run
+// of equal keys of >= 3 members into two clusters. O(n log n) in the eligible count; the key
+// array and the keep mask are the only allocations, one each per call.
+#include "dust/cluster_merge.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <tuple>
+#include <vector>
+
+#include <boost/random/uniform_real_distribution.hpp>
+
+#include "dust/grain_physics.hpp"
+
+namespace dustwake::dust {
+namespace {
+
+constexpr int kMaxSweeps = 4;  // budget sweeps with cell and bin edges x1, x2, x4, x8
+
+bool is_mergeable(const ClusterStore& s, std::size_t i) {
+  return s.weight[i] > 0.0 && s.state[i] != ClusterState::bed && std::isfinite(s.x[i]) &&
+         std::isfinite(s.y[i]) && std::isfinite(s.z[i]) && std::isfinite(s.vx[i]) &&
+         std::isfinite(s.vy[i]) && std::isfinite(s.vz[i]);
+}
+
+std::uint64_t bits_of(double v) {
+  std::uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+
+// Cell index of coordinate v in cells of edge 1/inv_edge whose origin is shifted by `shift`
+// cells; clamped to +/-1e9 cells (far beyond any domain), so the cast is always defined.
+std::int32_t cell_of(double v, double inv_edge, double shift) {
+  const double c = std::floor(v * inv_edge + shift);
+  return static_cast<std::int32_t>(std::clamp(c, -1e9, 1e9));
+}
+
+struct Key {
+  std::int32_t size_class;
+  std::uint8_t state;
+  std::int32_t cell[3];      // spatial cell
+  std::uint64_t diameter;    // bits: clusters of one class always share them, but a group of
+  std::uint64_t density;     // mixed bits could not conserve both weight and mass
+  std::int32_t vcell[3];     // velocity cell
+  std::uint64_t id;
+  std::size_t slot;
+
+  auto cell_tie() const {
+    return std::tie(size_class, state, cell[0], cell[1], cell[2]);
+  }
+  auto group_tie() const {
+    return std::tie(size_class, state, cell[0], cell[1], cell[2], diameter, density, vcell[0],
+                    vcell[1], vcell[2]);
+  }
+  bool operator<(const Key& o) const {
+    return std::tie(size_class, state, cell[0], cell[1], cell[2], diameter, density, vcell[0],
+                    vcell[1], vcell[2], id) <
+           std::tie(o.size_class, o.state, o.cell[0], o.cell[1], o.cell[2], o.diameter,
+                    o.density, o.vcell[0], o.vcell[1], o.vcell[2], o.id);
+  }
+};
+
+// A unit vector normal to the unit vector n, at angle phi about it: the branchless orthonormal
+// basis of Duff et al. 2017 (J. Comput. Graph. Tech. 6(1)), b1 cos phi + b2 sin phi.
+void normal_unit_vector(const double n[3], double phi, double e[3]) {
+  const double sign = std::copysign(1.0, n[2]);
+  const double a = -1.0 / (sign + n[2]);
+  const double b = n[0] * n[1] * a;
+  const double b1[3] = {1.0 + sign * n[0] * n[0] * a, sign * b, -sign * n[0]};
+  const double b2[3] = {b, sign + n[1] * n[1] * a, -n[1]};
+  const double c = std::cos(phi), sn = std::sin(phi);
+  for (int k = 0; k < 3; ++k) e[k] = c * b1[k] + sn * b2[k];
+}
+
+// Merges the group keys[g, h) (n >= 3) into two appended clusters; marks the members removed.
+// Vranic et al. 2015 Sec. 2 (WarpX VelocityCoincidenceThinning): two clusters of weight W/2 at
+// the weighted centre of mass, velocities U +/- a e, U = sum w v / W, a^2 = sum w |v - U|^2 / W
+// (the group's velocity variance, computed about U to avoid cancellation), e a random unit
+// vector normal to U. Then sum w = W, sum w x = W X, sum w v = W U and
+// sum w |v|^2 = W |U|^2 + W a^2, the group's, with the cross terms cancelling in the pair.
+void merge_group(ClusterStore& s, const Key* g, const Key* h, double time_s,
+                 boost::random::mt19937_64& rng, std::vector<char>& keep) {
+  double w_total = 0.0, wx[3] = {0, 0, 0}, wv[3] = {0, 0, 0};
+  for (const Key* k = g; k != h; ++k) {
+    const std::size_t i = k->slot;
+    const double w = s.weight[i];
+    w_total += w;
+    wx[0] += w * s.x[i];
+    wx[1] += w * s.y[i];
+    wx[2] += w * s.z[i];
+    wv[0] += w * s.vx[i];
+    wv[1] += w * s.vy[i];
+    wv[2] += w * s.vz[i];
+    keep[i] = 0;
+  }
+  const double centre[3] = {wx[0] / w_total, wx[1] / w_total, wx[2] / w_total};
+  const double u[3] = {wv[0] / w_total, wv[1] / w_total, wv[2] / w_total};
+  double w_var = 0.0;
+  for (const Key* k = g; k != h; ++k) {
+    const std::size_t i = k->slot;
+    const double d0 = s.vx[i] - u[0], d1 = s.vy[i] - u[1], d2 = s.vz[i] - u[2];
+    w_var += s.weight[i] * (d0 * d0 + d1 * d1 + d2 * d2);
+  }
+  const double spread = std::sqrt(std::max(0.0, w_var / w_total));  // a
+
+  // Two draws per group whatever U is, so the stream does not depend on rounding of |U|.
+  boost::random::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double r1 = u01(rng), r2 = u01(rng);
+  double e[3];
+  const double speed = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+  if (speed > 0.0) {
+    const double n[3] = {u[0] / speed, u[1] / speed, u[2] / speed};
+    normal_unit_vector(n, 2.0 * kPi * r1, e);
+  } else {  // any unit vector: uniform on the sphere (Archimedes: z uniform on [-1, 1])
+    const double z = 2.0 * r1 - 1.0, rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+    e[0] = rho * std::cos(2.0 * kPi * r2);
+    e[1] = rho * std::sin(2.0 * kPi * r2);
+    e[2] = z;
+  }
+
+  const std::size_t first = g->slot;
+  const double diameter = s.diameter[first], density = s.density[first];
+  const ClusterState state = s.state[first];
+  const int cls = s.size_class[first];
+  for (const double sign : {1.0, -1.0}) {
+    const std::size_t j = s.add(centre[0], centre[1], centre[2], diameter, density,
+                                0.5 * w_total, state, ClusterOrigin::merged, time_s, cls);
+    s.vx[j] = u[0] + sign * spread * e[0];
+    s.vy[j] = u[1] + sign * spread * e[1];
+    s.vz[j] = u[2] + sign * spread * e[2];
+  }
+}
+
+}  // namespace
+
+long count_mergeable(const ClusterStore& s) {
+  long n = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) n += is_mergeable(s, i) ? 1 : 0;
+  return n;
+}
+
+MergeStatistics merge_clusters(ClusterStore& s, const MergeSettings& m, double time_s,
+                               boost::random::mt19937_64& rng) {
+  MergeStatistics st;
+  long live = count_mergeable(s);
+  st.clusters_before = live;
+  st.clusters_after = live;
+  const bool over_budget = live > m.budget;
+  // Under budget, only a cell holding more than the cap can merge: none can if all cannot.
+  if (!over_budget && live <= m.per_cell_cap) return st;
+
+  std::vector<Key> keys;
+  keys.reserve(std::size_t(live));
+  std::vector<char> keep;
+  boost::random::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (int sweep = 0; sweep < (over_budget ? kMaxSweeps : 1); ++sweep) {
+    if (over_budget && live <= m.budget) break;
+    // Cell and bin edges double with each budget sweep; the grid origins move by a random
+    // fraction of a cell each sweep, so that no cell boundary stays in place and heavy clusters
+    // do not accumulate systematically at fixed points (WarpX shifts its bins likewise).
+    const double scale = std::ldexp(1.0, sweep);
+    const double inv_h = 1.0 / (m.cell_size_m * scale);
+    const double inv_b = 1.0 / (m.velocity_bin_mps * scale);
+    double shift[6];
+    for (double& f : shift) f = u01(rng);
+
+    keys.clear();
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (!is_mergeable(s, i)) continue;
+      keys.push_back(Key{s.size_class[i], static_cast<std::uint8_t>(s.state[i]),
+                         {cell_of(s.x[i], inv_h, shift[0]), cell_of(s.y[i], inv_h, shift[1]),
+                          cell_of(s.z[i], inv_h, shift[2])},
+                         bits_of(s.diameter[i]), bits_of(s.density[i]),
+                         {cell_of(s.vx[i], inv_b, shift[3]), cell_of(s.vy[i], inv_b, shift[4]),
+                          cell_of(s.vz[i], inv_b, shift[5])},
+                         s.id[i], i});
+    }
+    std::sort(keys.begin(), keys.end());
+    ++st.passes;
+
+    const std::size_t n_before = s.size();
+    keep.assign(n_before, 1);
+    const Key* const end = keys.data() + keys.size();
+    for (const Key* c = keys.data(); c != end;) {
+      const Key* c_end = c + 1;
+      while (c_end != end && c_end->cell_tie() == c->cell_tie()) ++c_end;
+      if (over_budget || c_end - c > m.per_cell_cap) {
+        for (const Key* g = c; g != c_end;) {
+          const Key* g_end = g + 1;
+          while (g_end != c_end && g_end->group_tie() == g->group_tie()) ++g_end;
+          if (g_end - g >= 3) {
+            merge_group(s, g, g_end, time_s, rng, keep);
+            ++st.groups;
+            live -= long(g_end - g) - 2;
+          }
+          g = g_end;
+        }
+      }
+      c = c_end;
+    }
+    if (s.size() != n_before) {
+      keep.resize(s.size(), 1);  // the merged clusters appended in this sweep stay
+      s.compact(keep);
+    }
+  }
+  st.clusters_after = live;
+  return st;
+}
+
+}  // namespace dustwake::dust

@@ -1,0 +1,61 @@
+// Cluster merging: keeps the live cluster count under a budget (SPEC 6).
+//
+// Clusters of one size class and one state that share a spatial cell and a velocity cell are
+// merged by the velocity-coincidence pair merge of particle-in-cell codes (Vranic et al. 2015,
+// Comput. Phys. Commun. 191, 65; WarpX's VelocityCoincidenceThinning): a group of n >= 3
+// becomes two clusters of half its weight each, at its weighted centre of mass, with
+// velocities U +/- a e. Weight, centre of mass, momentum and kinetic energy of every
+// (size class, state) are conserved exactly up to rounding; so is mass (clusters of different
+// diameter or density bits are never grouped).
+//
+// Contract: serial, deterministic given the rng state and the store's slot order, the same
+// for any thread count. Tracers (weight 0) and clusters on the bed (state bed) are never
+// touched; neither are clusters with a non-finite position or velocity. The store's other
+// clusters keep their slot order; merged clusters are appended after them, with fresh ids.
+#pragma once
+
+#include <boost/random/mersenne_twister.hpp>
+
+#include "dustwake/cluster_store.hpp"
+
+namespace dustwake::dust {
+
+struct MergeSettings {
+  /// Eligible clusters (weight > 0, state not bed) above which a budget pass runs: every
+  /// velocity group of >= 3 members merges, with coarser cells until the count is <= budget.
+  long budget = 1000000;
+  /// Clusters of one (spatial cell, size class, state) above which the velocity groups of that
+  /// cell merge even under budget.
+  long per_cell_cap = 64;
+  /// Edge of the cubic spatial cell, m (> 0).
+  double cell_size_m = 0.5;
+  /// Edge of the cubic velocity cell in which clusters count as close in velocity, m/s (> 0).
+  double velocity_bin_mps = 1.0;
+};
+
+struct MergeStatistics {
+  long passes = 0;           ///< sorting sweeps over the store (0: nothing could need merging)
+  long groups = 0;           ///< velocity groups merged, each into two clusters
+  long clusters_before = 0;  ///< eligible clusters before the call
+  long clusters_after = 0;   ///< eligible clusters after the call
+};
+
+/// Number of clusters that may merge: weight > 0 and state boundary_layer, airborne or
+/// deposited (finite position and velocity).
+long count_mergeable(const ClusterStore& s);
+
+/// One merge call over the store, meant for the dust step after impacts.
+///
+/// Trigger: when count_mergeable(s) > m.budget, every velocity group of >= 3 members merges;
+/// while the count is still above budget the sweep is repeated with the cell and bin edges
+/// doubled, at most 4 sweeps in all (edges x1, x2, x4, x8). Otherwise one sweep merges the
+/// velocity groups (>= 3 members) of those (cell, class, state) whose population exceeds
+/// m.per_cell_cap; such a cell may stay above the cap when its velocities are spread out.
+/// Each sweep draws fresh grid origins (six uniform fractions of a cell) from `rng`, and one
+/// direction per merged group.
+/// @pre m.cell_size_m > 0, m.velocity_bin_mps > 0, m.per_cell_cap >= 2, m.budget >= 0.
+/// @post merged clusters: origin merged, birth_time = time_s, history 0, site -1.
+MergeStatistics merge_clusters(ClusterStore& s, const MergeSettings& m, double time_s,
+                               boost::random::mt19937_64& rng);
+
+}  // namespace dustwake::dust
