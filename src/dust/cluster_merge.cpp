@@ -1,8 +1,8 @@
 // Velocity-coincidence merging of clusters (SPEC 6; the contract is in cluster_merge.hpp).
 //
-// One sweep: key every eligible cluster by (size class, state, spatial cell, diameter and
-// density bits, velocity cell), sort the keys (then id, for a strict order), and merge each run
-// of equal keys of >= 3 members into two clusters. O(n log n) in the eligible count; the key
+// One sweep: key every eligible cluster by (size class, state, spatial cell, velocity cell),
+// sort the keys (then id, for a strict order), and merge each run of equal keys and equal
+// diameter and density bits of >= 3 members into two clusters. O(n log n) in the eligible count; the key
 // array and the keep mask are the only allocations, one each per call.
 #include "dust/cluster_merge.hpp"
 
@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <tuple>
 #include <vector>
 
 #include <boost/random/uniform_real_distribution.hpp>
@@ -28,10 +27,10 @@ bool is_mergeable(const ClusterStore& s, std::size_t i) {
          std::isfinite(s.vy[i]) && std::isfinite(s.vz[i]);
 }
 
-std::uint64_t bits_of(double v) {
-  std::uint64_t b;
-  std::memcpy(&b, &v, sizeof b);
-  return b;
+// Same diameter and density bits.
+bool same_grain(const ClusterStore& s, std::size_t i, std::size_t j) {
+  return std::memcmp(&s.diameter[i], &s.diameter[j], sizeof(double)) == 0 &&
+         std::memcmp(&s.density[i], &s.density[j], sizeof(double)) == 0;
 }
 
 // Cell index of coordinate v in cells of edge 1/inv_edge whose origin is shifted by `shift`
@@ -41,30 +40,42 @@ std::int32_t cell_of(double v, double inv_edge, double shift) {
   return static_cast<std::int32_t>(std::clamp(c, -1e9, 1e9));
 }
 
+// 24 bits of a hash of the diameter and density bits (the SplitMix64 finaliser, Steele, Lea &
+// Flood 2014), so that clusters of one grain sort together even if a class held two.
+std::uint64_t grain_hash(const ClusterStore& s, std::size_t i) {
+  std::uint64_t d, r;
+  std::memcpy(&d, &s.diameter[i], sizeof d);
+  std::memcpy(&r, &s.density[i], sizeof r);
+  std::uint64_t z = d ^ (r * 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return (z ^ (z >> 31)) >> 40;
+}
+
+// The sort key of one cluster in four words: (size class, grain hash, state), spatial cell x and y,
+// spatial cell z and velocity cell x, velocity cells y and z (each cell index as 32 bits; only
+// equality matters, not the order of the cells). Then id, for a strict order.
 struct Key {
-  std::int32_t size_class;
-  std::uint8_t state;
-  std::int32_t cell[3];      // spatial cell
-  std::uint64_t diameter;    // bits: clusters of one class always share them, but a group of
-  std::uint64_t density;     // mixed bits could not conserve both weight and mass
-  std::int32_t vcell[3];     // velocity cell
+  std::uint64_t word[4];
   std::uint64_t id;
   std::size_t slot;
 
-  auto cell_tie() const {
-    return std::tie(size_class, state, cell[0], cell[1], cell[2]);
+  bool same_cell(const Key& o) const {  // same (size class, grain hash, state, spatial cell)
+    return word[0] == o.word[0] && word[1] == o.word[1] && (word[2] >> 32) == (o.word[2] >> 32);
   }
-  auto group_tie() const {
-    return std::tie(size_class, state, cell[0], cell[1], cell[2], diameter, density, vcell[0],
-                    vcell[1], vcell[2]);
+  bool same_velocity_cell(const Key& o) const {  // given same_cell
+    return word[2] == o.word[2] && word[3] == o.word[3];
   }
   bool operator<(const Key& o) const {
-    return std::tie(size_class, state, cell[0], cell[1], cell[2], diameter, density, vcell[0],
-                    vcell[1], vcell[2], id) <
-           std::tie(o.size_class, o.state, o.cell[0], o.cell[1], o.cell[2], o.diameter,
-                    o.density, o.vcell[0], o.vcell[1], o.vcell[2], o.id);
+    for (int k = 0; k < 4; ++k)
+      if (word[k] != o.word[k]) return word[k] < o.word[k];
+    return id < o.id;
   }
 };
+
+std::uint64_t pack(std::int32_t hi, std::int32_t lo) {
+  return std::uint64_t(std::uint32_t(hi)) << 32 | std::uint32_t(lo);
+}
 
 // A unit vector normal to the unit vector n, at angle phi about it: the branchless orthonormal
 // basis of Duff et al. 2017 (J. Comput. Graph. Tech. 6(1)), b1 cos phi + b2 sin phi.
@@ -173,12 +184,13 @@ MergeStatistics merge_clusters(ClusterStore& s, const MergeSettings& m, double t
     keys.clear();
     for (std::size_t i = 0; i < s.size(); ++i) {
       if (!is_mergeable(s, i)) continue;
-      keys.push_back(Key{s.size_class[i], static_cast<std::uint8_t>(s.state[i]),
-                         {cell_of(s.x[i], inv_h, shift[0]), cell_of(s.y[i], inv_h, shift[1]),
-                          cell_of(s.z[i], inv_h, shift[2])},
-                         bits_of(s.diameter[i]), bits_of(s.density[i]),
-                         {cell_of(s.vx[i], inv_b, shift[3]), cell_of(s.vy[i], inv_b, shift[4]),
-                          cell_of(s.vz[i], inv_b, shift[5])},
+      const std::int32_t c[6] = {
+          cell_of(s.x[i], inv_h, shift[0]),  cell_of(s.y[i], inv_h, shift[1]),
+          cell_of(s.z[i], inv_h, shift[2]),  cell_of(s.vx[i], inv_b, shift[3]),
+          cell_of(s.vy[i], inv_b, shift[4]), cell_of(s.vz[i], inv_b, shift[5])};
+      const auto grain_state = std::int32_t(grain_hash(s, i) << 8 | std::uint64_t(s.state[i]));
+      keys.push_back(Key{{pack(s.size_class[i], grain_state), pack(c[0], c[1]), pack(c[2], c[3]),
+                          pack(c[4], c[5])},
                          s.id[i], i});
     }
     std::sort(keys.begin(), keys.end());
@@ -189,11 +201,16 @@ MergeStatistics merge_clusters(ClusterStore& s, const MergeSettings& m, double t
     const Key* const end = keys.data() + keys.size();
     for (const Key* c = keys.data(); c != end;) {
       const Key* c_end = c + 1;
-      while (c_end != end && c_end->cell_tie() == c->cell_tie()) ++c_end;
+      while (c_end != end && c_end->same_cell(*c)) ++c_end;
       if (over_budget || c_end - c > m.per_cell_cap) {
         for (const Key* g = c; g != c_end;) {
           const Key* g_end = g + 1;
-          while (g_end != c_end && g_end->group_tie() == g->group_tie()) ++g_end;
+          // Diameter and density are one class's in practice; clusters of other bits (sorted
+          // apart by the grain hash, or split here on a collision) merge apart, as one group
+          // could not conserve both weight and mass.
+          while (g_end != c_end && g_end->same_velocity_cell(*g) &&
+                 same_grain(s, g_end->slot, g->slot))
+            ++g_end;
           if (g_end - g >= 3) {
             merge_group(s, g, g_end, time_s, rng, keep);
             ++st.groups;

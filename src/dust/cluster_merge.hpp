@@ -25,7 +25,7 @@ struct MergeSettings {
   /// velocity group of >= 3 members merges, with coarser cells until the count is <= budget.
   long budget = 1000000;
   /// Clusters of one (spatial cell, size class, state) above which the velocity groups of that
-  /// cell merge even under budget.
+  /// cell merge even under budget (counted per diameter and density, one per class in practice).
   long per_cell_cap = 64;
   /// Edge of the cubic spatial cell, m (> 0).
   double cell_size_m = 0.5;
