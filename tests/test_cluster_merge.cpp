@@ -357,3 +357,23 @@ TEST_CASE("dust merge: the same seed gives the same store bit for bit, another s
   CHECK(sa.passes == sb.passes);
   CHECK_FALSE(identical(a, c));
 }
+
+TEST_CASE("dust merge: clusters of one class but other diameter bits merge apart, so mass is conserved too") {
+  // parse_case() puts a placed cluster within 1e-9 of a class's diameter into that class.
+  ClusterStore s;
+  for (int i = 0; i < 300; ++i) {
+    const double d = i % 2 == 0 ? 1e-5 : 1e-5 * (1 + 1e-10);
+    const std::size_t j = s.add(0.1, 0.2, 0.3, d, 2650.0, 1.0, ClusterState::airborne,
+                                ClusterOrigin::placed, 0.0, 0);
+    s.vx[j] = 1.0 + 1e-3 * i;
+  }
+  const ClusterStore before = s;
+  boost::random::mt19937_64 rng(3);
+  const MergeStatistics st = merge_clusters(s, MergeSettings{}, 1.0, rng);
+  CHECK(st.groups == 2);
+  REQUIRE(s.size() == 4);
+  CHECK(s.diameter[0] == s.diameter[1]);
+  CHECK(s.diameter[2] == s.diameter[3]);
+  CHECK(s.diameter[0] != s.diameter[2]);
+  CHECK(worst_change(before, s) < 1e-12);
+}
