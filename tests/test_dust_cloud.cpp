@@ -52,7 +52,7 @@ std::array<double, 3> ab_step(const std::vector<Snapshot>& h, std::size_t n, std
 
 }  // namespace
 
-TEST_CASE("dust deposition: a falling cluster stops at z = 0 where its step crosses the ground") {
+TEST_CASE("dust deposition: a falling cluster stops at z = 0 where its path crosses the ground") {
   const double dt = 0.01;
   struct Setup {
     std::string name;
@@ -64,7 +64,8 @@ TEST_CASE("dust deposition: a falling cluster stops at z = 0 where its step cros
                           {"wind", {5.0, 2.0, 0.0}, {3.0, 0.0, -0.5}}};
   for (const Setup& su : setups) {
     CAPTURE(su.name);
-    auto cloud = make_cloud("[dust]\ndiameter_um = 100\n" +
+    // Without turbulence, so that the flow of the last step is known (SPEC 2's log law).
+    auto cloud = make_cloud("[dust]\ndiameter_um = 100\nturbulence = false\n" +
                             cluster_toml(0, 0, 1.0, su.v0[0], su.v0[1], su.v0[2], 100, 2.0));
     const auto air = uniform_air(su.wind[0], su.wind[1], su.wind[2]);
     const ClusterStore& s = cloud->clusters();
@@ -76,26 +77,46 @@ TEST_CASE("dust deposition: a falling cluster stops at z = 0 where its step cros
       REQUIRE(s.size() == 1);
       const auto step = ab_step(h, n, 0, dt);
       const Snapshot& b = h[n];
-      if (b.z + step[2] > 0.0) {
+      if (s.state[0] != ClusterState::deposited) {
         // Still flying: the position is Eq. 16 on the recorded velocities.
-        CHECK(s.state[0] != ClusterState::deposited);
+        CHECK(b.z + step[2] > 0.0);
         CHECK(s.x[0] == doctest::Approx(b.x + step[0]).epsilon(1e-12));
         CHECK(s.y[0] == doctest::Approx(b.y + step[1]).epsilon(1e-12));
         CHECK(s.z[0] == doctest::Approx(b.z + step[2]).epsilon(1e-12));
         continue;
       }
       down = true;
-      // Crossing point: the fraction z_n / -step_z of the step.
-      const double f = b.z / -step[2];
+      // The crossing (SPEC 7): on the exact path in the flow held over the step (SPEC 3),
+      // x(s) = x0 + U s + (V0 - U) tau (1 - e^(-s/tau)), z adds -g tau (s - tau (1 - e)),
+      // with tau from the relative speed at the step's start; its root by bisection. Below
+      // delta the flow is the log law scaled from the wind, with no vertical part (SPEC 2, 4).
+      const double kr = 100e-6 / 30.0;
+      const bool in_bl = b.z < kDelta;
+      const double share = in_bl ? std::log(b.z / kr) / std::log(kDelta / kr) : 1.0;
+      const std::array<double, 3> F{su.wind[0] * share, su.wind[1] * share, in_bl ? 0.0 : su.wind[2]};
+      const double rel = std::sqrt((b.vx - F[0]) * (b.vx - F[0]) + (b.vy - F[1]) * (b.vy - F[1]) +
+                                   (b.vz - F[2]) * (b.vz - F[2]));
+      const double tau = tau_schiller_naumann(100e-6, rel);
+      const auto along = [&](double t, double x0, double v0, double u) {
+        return x0 + u * t + (v0 - u) * tau * (1.0 - std::exp(-t / tau));
+      };
+      const auto height = [&](double t) {
+        return along(t, b.z, b.vz, F[2]) - kG * tau * (t - tau * (1.0 - std::exp(-t / tau)));
+      };
+      REQUIRE(height(dt) <= 0.0);
+      double lo = 0.0, hi = dt;
+      for (int it = 0; it < 200; ++it) (height(0.5 * (lo + hi)) > 0.0 ? lo : hi) = 0.5 * (lo + hi);
+      const double x_hit = along(hi, b.x, b.vx, F[0]), y_hit = along(hi, b.y, b.vy, F[1]);
       MESSAGE(su.name << ": deposited in step " << n << " at x = " << s.x[0] << ", y = " << s.y[0]
-                      << " (interpolated " << b.x + f * step[0] << ", " << b.y + f * step[1] << ")");
+                      << " (exact path " << x_hit << ", " << y_hit << "; the Adams-Bashforth chord "
+                      << b.x + b.z / -step[2] * step[0] << ")");
       CHECK(s.state[0] == ClusterState::deposited);
       CHECK(s.z[0] == 0.0);
       CHECK(s.vx[0] == 0.0);
       CHECK(s.vy[0] == 0.0);
       CHECK(s.vz[0] == 0.0);
-      CHECK(s.x[0] == doctest::Approx(b.x + f * step[0]).epsilon(1e-12));
-      CHECK(s.y[0] == doctest::Approx(b.y + f * step[1]).epsilon(1e-12));
+      CHECK(std::abs(s.x[0] - x_hit) <= 1e-9);
+      CHECK(std::abs(s.y[0] - y_hit) <= 1e-9);
       CHECK(cloud->counters().depositions == 1);
     }
     REQUIRE(down);

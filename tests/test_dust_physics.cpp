@@ -80,8 +80,9 @@ TEST_CASE("dust velocity update: one step is the closed form U + (V0 - U) e^(-dt
       CAPTURE(drag);
       CAPTURE(ratio);
       const double dt = ratio * tau;
-      auto cloud = make_cloud(std::string("[dust]\ndrag = \"") + drag + "\"\n" +
-                              cluster_toml(0, 0, 10, V0[0], V0[1], V0[2], 100));
+      // High enough that no path of the step can reach the ground (a big dt/tau falls far).
+      auto cloud = make_cloud(std::string("[dust]\ndomain_top_m = 20000\ndrag = \"") + drag +
+                              "\"\n" + cluster_toml(0, 0, 5000, V0[0], V0[1], V0[2], 100));
       cloud->step(dt, air);
       const auto& s = cloud->clusters();
       REQUIRE(s.size() == 1);
@@ -97,7 +98,7 @@ TEST_CASE("dust velocity update: one step is the closed form U + (V0 - U) e^(-dt
       // The first position step is Euler's on the velocity at the step's start (SPEC 3).
       CHECK(s.x[0] == doctest::Approx(V0[0] * dt).epsilon(1e-13));
       CHECK(s.y[0] == doctest::Approx(V0[1] * dt).epsilon(1e-13));
-      CHECK(s.z[0] == doctest::Approx(10.0 + V0[2] * dt).epsilon(1e-13));
+      CHECK(s.z[0] == doctest::Approx(5000.0 + V0[2] * dt).epsilon(1e-13));
     }
   }
   MESSAGE("largest scaled deviation from the closed form over dt/tau = 1e-3 .. 1e3: " << worst);
@@ -359,8 +360,9 @@ Moments moments(const std::vector<double>& v, double centre) {
   return m;
 }
 
-// n clusters of 10 um (tau = 0.81 ms) at rest at height z; one step of dt = 0.5 s (dt/tau ~ 600)
-// leaves each with the flow held over the step (plus the settling -g tau in z).
+// n clusters of 10 um (tau = 0.81 ms) at rest at height z; one step of dt = 0.05 s (dt/tau ~ 60)
+// leaves each with the flow held over the step (plus the settling -g tau in z). The step is
+// short enough that no path from z = 0.1 m reaches the ground (it would stop there).
 std::unique_ptr<DustCloud> clusters_at(double z, int n, bool turbulence) {
   std::string toml = std::string("[dust]\ndrag = \"stokes\"\nturbulence = ") +
                      (turbulence ? "true" : "false") + "\n";
@@ -375,7 +377,7 @@ std::unique_ptr<DustCloud> clusters_at(double z, int n, bool turbulence) {
 TEST_CASE("dust turbulence: zeta T Vbar below delta with zeta truncated normal and none above delta or when off") {
   const double var_trunc = truncated_normal_variance();
   CHECK(var_trunc == doctest::Approx(0.29112).epsilon(1e-4));
-  const double d = 10e-6, kr = d / 30.0, U = 12.0, dt = 0.5, z = 0.1;
+  const double d = 10e-6, kr = d / 30.0, U = 12.0, dt = 0.05, z = 0.1;
   const double tau = tau_stokes(d), settle = -kG * tau;  // e^(-dt/tau) = 0
   const double vbar = U * std::log(z / kr) / std::log(kDelta / kr);  // SPEC 2, scaled log law
   const double T = 1.0 / std::log(z / kr);                            // Teunissen, z0 = k_r

@@ -9,12 +9,22 @@
 //     fluctuation only (the paper's point 3b);
 //  3. velocities relax exactly toward the flow (Eq. 15) and positions advance by third-order
 //     Adams-Bashforth (Eq. 16), started at first and second order;
-//  4. a path that crosses z = 0 comes to rest there (deposited); a cluster that leaves the
-//     domain box is removed and its mass counted as exited.
-// Results do not depend on the thread count: random numbers are drawn in slot order from one
-// seeded stream, and every cluster's update reads only its own data.
+//  4. a path that reaches z = 0 inside the step has an impact at the crossing time (found on
+//     the exact frozen-flow path, SPEC 7). Without [dust.bombardment] the cluster comes to rest
+//     there (deposited). With it the impact makes a crater (Eqs. 18-19), the cluster rebounds
+//     (Eq. 20) and ejecta are spawned (Eqs. 21-30; particle or cluster mode); the clusters
+//     leaving the ground are carried on the exact path to the step's end and may impact again.
+//     Impacts are processed in time order (then by id); ejecta mass is taken from the bed's
+//     erodible mass of the ground cell (GroundReservoir);
+//  5. clusters that left the domain box are removed and their mass counted as exited;
+//  6. with [dust.merge], clusters are merged to the budget (SPEC 6).
+// Every step's events go, in time order, to the registered callbacks.
+// Results do not depend on the thread count: random numbers are drawn in slot order (and, for
+// bombardment, in event order) from seeded streams, and every cluster's parallel update reads
+// only its own data.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -23,6 +33,7 @@
 
 #include "dustwake/case.hpp"
 #include "dustwake/cluster_store.hpp"
+#include "dustwake/dust_events.hpp"
 
 namespace dustwake {
 
@@ -56,19 +67,40 @@ struct ClassStatistics {
 
 /// Where the mass is (kg), SPEC 6: what rests on the ground, what moves, what left.
 struct MassLedger {
-  double initial_kg = 0.0;
-  double resting_kg = 0.0;    ///< bed and deposited
+  double initial_kg = 0.0;    ///< clusters and the bed's erodible cells at t = 0
+  /// The bed: clusters in state bed and the erodible mass of the ground cells (with
+  /// bombardment; GroundReservoir)
+  double bed_kg = 0.0;
+  double deposited_kg = 0.0;  ///< clusters back at rest on the ground after a flight
+  double resting_kg = 0.0;    ///< bed_kg + deposited_kg
   double mobilised_kg = 0.0;  ///< boundary layer and airborne
   double exited_kg = 0.0;
   /// |resting + mobilised + exited - initial| / initial (0 for a massless cloud)
   double relative_imbalance() const;
 };
 
-/// Counts of what happened, over the whole run.
+/// Counts of what happened, over the whole run (SPEC 7 kinds).
 struct DustCounters {
   long entrainments = 0;  ///< lift-offs from rest
-  long depositions = 0;   ///< paths that reached the ground and stopped
+  long depositions = 0;   ///< clusters that came to rest on the ground
   long exits = 0;         ///< clusters that left the domain
+  long impacts = 0;       ///< paths that reached the ground
+  long rebounds = 0;      ///< impacting clusters that left the ground again
+  long ejections = 0;     ///< ejecta clusters spawned
+  /// Ejecta (particles, or clusters in cluster mode) whose vertical velocity was not
+  /// positive: they stay in the bed, no cluster is made (SPEC 5)
+  long returned_to_bed = 0;
+  long merges = 0;        ///< groups merged into two (SPEC 6)
+  long merged_away = 0;   ///< clusters removed by merging (net)
+  long count(EventKind k) const;
+};
+
+/// The mobilised clusters by origin (the paper's Fig. 27), index = ClusterOrigin.
+struct PopulationStatistics {
+  std::array<double, 6> grains{};       ///< real grains represented, by origin
+  std::array<std::size_t, 6> clusters{};  ///< clusters, by origin
+  double represented_grains = 0.0;      ///< sum of grains
+  std::size_t mobilised_clusters = 0;   ///< sum of clusters
 };
 
 class DustCloud {
@@ -87,6 +119,10 @@ class DustCloud {
   const ClusterStore& clusters() const;
   const std::vector<SizeClass>& size_classes() const;
   std::vector<ClassStatistics> statistics() const;
+  PopulationStatistics population() const;
+  /// Registers a callback for the kinds in `mask`; it is called after every step with that
+  /// step's events, in time order. A callback must not throw.
+  void add_event_callback(EventMask mask, EventCallback callback);
   MassLedger ledger() const;
   const DustCounters& counters() const;
   double bl_thickness_m() const;

@@ -46,6 +46,45 @@ struct ExplicitCluster {
 
 enum class DragLaw { schiller_naumann, stokes };
 
+/// How an impact's ejecta are carried (SPEC 5, 6).
+enum class BombardmentMode {
+  particle,  ///< the paper's: integer ejecta (unbiased stochastic rounding of N_B), one
+             ///< cluster each with the impacting cluster's weight, Box-Muller velocities
+  cluster,   ///< fractional N_B: the rebound cluster plus K clusters for all the ejecta
+};
+
+/// How the K ejecta clusters of cluster mode get their velocities.
+enum class EjectaSpawning {
+  sigma_points,  ///< 4 points on a tetrahedron: mean and covariance reproduced exactly
+  sampled,       ///< K normal draws, shifted and scaled so mean and variances are exact
+};
+
+/// dust.bombardment: impacts make craters, rebound and ejecta (SPEC 5; paper section 5).
+/// The table's presence switches bombardment on; without it an impact deposits the cluster.
+struct BombardmentSettings {
+  BombardmentMode mode = BombardmentMode::cluster;  ///< mode: "particle" | "cluster"
+  /// plastic_pressure_pa: P_s of the bed, Pa, (0, 1e8] (SPEC 5: 1000 Pa, the paper's value)
+  double plastic_pressure_pa = 1000.0;
+  double friction = 0.14;     ///< friction: Coulomb coefficient f of Eq. 20, [0, 10]
+  double restitution = 0.6;   ///< restitution: e of Eq. 20, [0, 1]
+  EjectaSpawning spawning = EjectaSpawning::sigma_points;  ///< spawning: "sigma_points" | "sampled"
+  int ejecta_clusters = 4;    ///< ejecta_clusters: K of "sampled", [2, 64] (sigma points: 4)
+  /// bed_cell_m: edge of the ground cells whose erodible mass ejection depletes, m, (0, 100]
+  double bed_cell_m = 1.0;
+  /// max_impacts_per_step: impacts one cluster may have within one step before it is put to
+  /// rest (a grain bouncing ever lower in a single step), [1, 1000]
+  int max_impacts_per_step = 20;
+};
+
+/// dust.merge: keeps the live-cluster count under a budget (SPEC 6, velocity-coincidence pair
+/// merge). The table's presence switches merging on.
+struct MergeSettings {
+  long budget = 1000000;          ///< budget: live clusters above which a pass merges, [10, 1e9]
+  long per_cell_cap = 64;         ///< per_cell_cap: clusters per cell, class and state, [3, 1e9]
+  double cell_size_m = 0.5;       ///< cell_size_m: spatial cell edge, m, (0, 1000]
+  double velocity_bin_mps = 1.0;  ///< velocity_bin_mps: velocity cell edge, m/s, (0, 1000]
+};
+
 struct DustSettings {
   std::vector<SizeBin> bins{SizeBin{}};  ///< dust.diameter_um (one bin) or [[dust.size_bin]]
   double density_kg_m3 = 2650.0;  ///< dust.density_kg_m3: grain density rho_p, (0, 2e4]
@@ -64,6 +103,11 @@ struct DustSettings {
   /// dust.track_points_m: [x, y] start points on the ground of tracked clusters (one per size
   /// class each, weight 0 so they do not change any statistic); their paths go to CSV.
   std::vector<std::array<double, 2>> track_points_m;
+  std::optional<BombardmentSettings> bombardment;  ///< [dust.bombardment] (absent: none)
+  std::optional<MergeSettings> merge;              ///< [dust.merge] (absent: no merging)
+  /// dust.events_window_s: [t0, t1], s: events inside it go to events.csv (absent: none)
+  std::optional<std::array<double, 2>> events_window_s;
+  long events_max_rows = 1000000;  ///< dust.events_max_rows: rows of events.csv, [1, 1e9]
 };
 
 }  // namespace dustwake

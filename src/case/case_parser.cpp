@@ -481,6 +481,36 @@ ExplicitCluster read_dust_cluster(const Reporter& rep, const toml::table& table,
   return e;
 }
 
+BombardmentSettings read_dust_bombardment(const Reporter& rep, const toml::table* table) {
+  Section s(rep, table, "dust.bombardment.", CaseTable::dust_bombardment);
+  BombardmentSettings b;
+  b.mode = s.choice<BombardmentMode>(
+      "mode", b.mode, {{"particle", BombardmentMode::particle}, {"cluster", BombardmentMode::cluster}});
+  b.plastic_pressure_pa = s.number("plastic_pressure_pa", b.plastic_pressure_pa, left_open(0, 1e8));
+  b.friction = s.number("friction", b.friction, closed(0, 10));
+  b.restitution = s.number("restitution", b.restitution, closed(0, 1));
+  b.spawning = s.choice<EjectaSpawning>("spawning", b.spawning,
+                                        {{"sigma_points", EjectaSpawning::sigma_points},
+                                         {"sampled", EjectaSpawning::sampled}});
+  b.ejecta_clusters = int(s.integer("ejecta_clusters", b.ejecta_clusters, closed(2, 64)));
+  b.bed_cell_m = s.number("bed_cell_m", b.bed_cell_m, left_open(0, 100));
+  b.max_impacts_per_step =
+      int(s.integer("max_impacts_per_step", b.max_impacts_per_step, closed(1, 1000)));
+  s.finish();
+  return b;
+}
+
+MergeSettings read_dust_merge(const Reporter& rep, const toml::table* table) {
+  Section s(rep, table, "dust.merge.", CaseTable::dust_merge);
+  MergeSettings m;
+  m.budget = long(s.integer("budget", m.budget, closed(10, 1e9)));
+  m.per_cell_cap = long(s.integer("per_cell_cap", m.per_cell_cap, closed(3, 1e9)));
+  m.cell_size_m = s.number("cell_size_m", m.cell_size_m, left_open(0, 1000));
+  m.velocity_bin_mps = s.number("velocity_bin_mps", m.velocity_bin_mps, left_open(0, 1000));
+  s.finish();
+  return m;
+}
+
 DustSettings read_dust(const Reporter& rep, const toml::table* table) {
   Section s(rep, table, "dust.", CaseTable::dust);
   DustSettings d;
@@ -523,6 +553,14 @@ DustSettings read_dust(const Reporter& rep, const toml::table* table) {
   d.output_times_s = s.number_list("output_times_s", {}, closed(0, 3600));
   std::sort(d.output_times_s.begin(), d.output_times_s.end());
   d.track_points_m = s.vec2_list("track_points_m", any_finite());
+  if (const toml::table* b = s.subtable("bombardment")) d.bombardment = read_dust_bombardment(rep, b);
+  if (const toml::table* m = s.subtable("merge")) d.merge = read_dust_merge(rep, m);
+  if (s.raw("events_window_s")) {
+    const auto w = s.vec2("events_window_s", {0.0, 0.0}, closed(0, 1e6));
+    if (w[1] < w[0]) s.fail_table("dust.events_window_s: the end must not be before the start");
+    d.events_window_s = std::array<double, 2>{w[0], w[1]};
+  }
+  d.events_max_rows = long(s.integer("events_max_rows", d.events_max_rows, closed(1, 1e9)));
   // Without a size given, the 100 um default class exists only where something uses it.
   if (!diameter && bins.empty() && !d.bed && d.track_points_m.empty()) d.bins.clear();
   s.finish();

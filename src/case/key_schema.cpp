@@ -28,7 +28,9 @@ std::vector<Child> children_of(CaseTable table) {
     case CaseTable::dust:
       return {{"bed", CaseTable::dust_bed, false},
               {"size_bin", CaseTable::dust_size_bin, true},
-              {"cluster", CaseTable::dust_cluster, true}};
+              {"cluster", CaseTable::dust_cluster, true},
+              {"bombardment", CaseTable::dust_bombardment, false},
+              {"merge", CaseTable::dust_merge, false}};
     default:
       return {};
   }
@@ -88,7 +90,13 @@ const std::vector<std::string>& case_table_keys(CaseTable table) {
       "diameter_um",   "size_bin",      "density_kg_m3",       "drag",
       "turbulence",    "threshold_A",   "cohesion_beta",       "bed",
       "cluster",       "domain_top_m",  "domain_half_width_m", "output_times_s",
-      "track_points_m"};
+      "track_points_m", "bombardment",   "merge",         "events_window_s",
+      "events_max_rows"};
+  static const std::vector<std::string> dust_bombardment{
+      "mode",            "plastic_pressure_pa", "friction",   "restitution",
+      "spawning",        "ejecta_clusters",     "bed_cell_m", "max_impacts_per_step"};
+  static const std::vector<std::string> dust_merge{"budget", "per_cell_cap", "cell_size_m",
+                                                   "velocity_bin_mps"};
   static const std::vector<std::string> dust_bed{"size_m",  "particles", "center_m",
                                                  "weights", "depth_m",   "packing"};
   static const std::vector<std::string> dust_size_bin{"diameter_um", "mass_fraction"};
@@ -108,6 +116,8 @@ const std::vector<std::string>& case_table_keys(CaseTable table) {
     case CaseTable::dust_bed: return dust_bed;
     case CaseTable::dust_size_bin: return dust_size_bin;
     case CaseTable::dust_cluster: return dust_cluster;
+    case CaseTable::dust_bombardment: return dust_bombardment;
+    case CaseTable::dust_merge: return dust_merge;
   }
   return root;  // unreachable: every enumerator is handled above
 }

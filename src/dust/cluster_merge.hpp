@@ -17,21 +17,12 @@
 #include <boost/random/mersenne_twister.hpp>
 
 #include "dustwake/cluster_store.hpp"
+#include "dustwake/dust_settings.hpp"
 
 namespace dustwake::dust {
 
-struct MergeSettings {
-  /// Eligible clusters (weight > 0, state not bed) above which a budget pass runs: every
-  /// velocity group of >= 3 members merges, with coarser cells until the count is <= budget.
-  long budget = 1000000;
-  /// Clusters of one (spatial cell, size class, state) above which the velocity groups of that
-  /// cell merge even under budget (counted per diameter and density, one per class in practice).
-  long per_cell_cap = 64;
-  /// Edge of the cubic spatial cell, m (> 0).
-  double cell_size_m = 0.5;
-  /// Edge of the cubic velocity cell in which clusters count as close in velocity, m/s (> 0).
-  double velocity_bin_mps = 1.0;
-};
+/// The settings are the case's [dust.merge] table (dustwake/dust_settings.hpp).
+using MergeSettings = dustwake::MergeSettings;
 
 struct MergeStatistics {
   long passes = 0;           ///< sorting sweeps over the store (0: nothing could need merging)

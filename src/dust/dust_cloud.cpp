@@ -3,33 +3,42 @@
 
 #include <algorithm>
 #include <cmath>
+#include <queue>
+#include <unordered_map>
 
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/normal_distribution.hpp>
+#include <boost/random/uniform_01.hpp>
 
 #include "dust/bed_layout.hpp"
+#include "dust/bombardment.hpp"
+#include "dust/cluster_merge.hpp"
+#include "dust/compensated_sum.hpp"
+#include "dust/frozen_flow_path.hpp"
 #include "dust/grain_physics.hpp"
+#include "dust/ground_reservoir.hpp"
 #include "dust/random_streams.hpp"
 
 namespace dustwake {
 namespace {
 
+using dust::CompensatedSum;
 using dust::kOwenFactor;
-
-// Neumaier's compensated sum (Neumaier 1974): the ledger adds millions of cluster masses of
-// very different size, and a plain sum drifts by ~N eps relative, above SPEC 6's 1e-12.
-struct CompensatedSum {
-  double sum = 0.0, carry = 0.0;
-  void add(double x) {
-    const double t = sum + x;
-    carry += std::abs(sum) >= std::abs(x) ? (sum - t) + x : (x - t) + sum;
-    sum = t;
-  }
-  double value() const { return sum + carry; }
-};
+using dust::Vec3;
 
 // What happened to one cluster in a step, gathered after the parallel update.
-enum Outcome : char { unchanged = 0, lifted = 1, deposited = 2, exited = 4 };
+enum Outcome : char { unchanged = 0, lifted = 1, impacted = 2 };
+
+// An impact waiting to be processed: at `s` into the step, of the cluster in `slot`, which
+// relaxes toward `flow` over the step; `count` impacts of this cluster in this step so far.
+struct PendingImpact {
+  double s;
+  std::uint64_t id;
+  std::size_t slot;
+  int count;
+  Vec3 flow;
+  bool operator>(const PendingImpact& o) const { return s != o.s ? s > o.s : id > o.id; }
+};
 
 }  // namespace
 
@@ -45,16 +54,47 @@ struct DustCloud::Impl {
   std::vector<double> first_mobilised;  // per class, -1 until the first lift-off
   std::vector<double> closest_lift_off;  // per class, m, -1 until the first lift-off
   boost::random::mt19937_64 turbulence_rng;
+  boost::random::mt19937_64 bombardment_rng;
+  boost::random::mt19937_64 merging_rng;
   boost::random::normal_distribution<double> normal{0.0, 1.0};
+  dust::GroundReservoir reservoir;
+  dust::MergeStatistics last_merge;
+  std::vector<std::pair<EventMask, EventCallback>> callbacks;
+  EventMask wanted = 0;               // union of the callbacks' masks
+  std::vector<DustEvent> events;      // this step's, delivered at its end
+  // This step's work arrays (kept to avoid reallocating a million-entry array every step).
+  std::vector<double> points, flow, zeta;
+  std::vector<std::size_t> point_of;
+  std::vector<long> draw_of;
+  std::vector<char> outcome;
+  std::vector<double> impact_s;
+  std::vector<Vec3> impact_flow;
+  // Resting clusters by (ground cell, class), built at the first need in a step (mass bed).
+  std::unordered_map<long, std::vector<std::size_t>> resting_by_cell;
+  bool resting_index_built = false;
 
   explicit Impl(const Case& cs)
       : c(cs), cloud(dust::lay_out_cloud(cs)), delta(cs.bl_thickness_m()),
-        turbulence_rng(dust::stream_seed(cs.run.seed, dust::RandomStream::turbulence)) {
+        turbulence_rng(dust::stream_seed(cs.run.seed, dust::RandomStream::turbulence)),
+        bombardment_rng(dust::stream_seed(cs.run.seed, dust::RandomStream::bombardment)),
+        merging_rng(dust::stream_seed(cs.run.seed, dust::RandomStream::merging)) {
     first_mobilised.assign(cloud.classes.size(), -1.0);
     closest_lift_off.assign(cloud.classes.size(), -1.0);
     exited_weight.assign(cloud.classes.size(), 0.0);
+    const DustSettings& d = *cs.dust;
+    if (d.bombardment && d.bed) {
+      // The erodible column below the bed's surface sample (unit weights); with mass weights
+      // the bed clusters carry it already (ground_reservoir.hpp).
+      std::vector<double> kg_per_m2(cloud.classes.size(), 0.0);
+      if (d.bed->weights == BedWeights::unit)
+        for (std::size_t k = 0; k < d.bins.size(); ++k)
+          kg_per_m2[k] = d.bins[k].mass_fraction * d.density_kg_m3 * d.bed->packing * d.bed->depth_m;
+      reservoir = dust::GroundReservoir(cloud.centre[0], cloud.centre[1], d.bed->size_m,
+                                        d.bombardment->bed_cell_m, kg_per_m2);
+    }
     CompensatedSum initial;
     for (std::size_t i = 0; i < cloud.store.size(); ++i) initial.add(cloud.store.mass(i));
+    initial.add(reservoir.total_kg());
     initial_kg = initial.value();
   }
 
@@ -66,13 +106,290 @@ struct DustCloud::Impl {
       if (z >= -1.0 && z <= 1.0) return z;
     }
   }
+  double uniform() { return boost::random::uniform_01<double>()(bombardment_rng); }
+  // SPEC 5: the ejecta's velocities by Box-Muller from Boost.Random uniforms.
+  double standard_normal() { return dust::box_muller(1.0 - uniform(), uniform()); }
 
   bool outside(double x, double y, double z) const {
     const double hw = cloud.half_width_m;
     return std::abs(x - cloud.centre[0]) > hw || std::abs(y - cloud.centre[1]) > hw ||
            z > c.dust->domain_top_m;
   }
+
+  void emit(EventKind kind, double time, std::size_t slot, std::uint64_t other = 0,
+            double ejected = 0.0, double crater = 0.0) {
+    if (!(wanted & event_bit(kind))) return;
+    const ClusterStore& s = cloud.store;
+    DustEvent e;
+    e.kind = kind;
+    e.time_s = time;
+    e.cluster_id = s.id[slot];
+    e.other_id = other;
+    e.position_m = {s.x[slot], s.y[slot], s.z[slot]};
+    e.velocity_mps = {s.vx[slot], s.vy[slot], s.vz[slot]};
+    e.weight = s.weight[slot];
+    e.mass_kg = s.mass(slot);
+    e.ejected_grains = ejected;
+    e.crater_volume_m3 = crater;
+    events.push_back(e);
+  }
+
+  void put_to_rest(std::size_t j, double time) {
+    ClusterStore& s = cloud.store;
+    s.z[j] = 0.0;
+    s.vx[j] = s.vy[j] = s.vz[j] = 0.0;
+    s.history[j] = 0;
+    s.state[j] = ClusterState::deposited;
+    ++counters.depositions;
+    emit(EventKind::deposition, time, j);
+  }
+
+  // Takes up to `kg` of class `cls` from the bed under (x, y): the cell's erodible mass, then,
+  // with mass weights, the resting clusters of that cell (their weights shrink in proportion).
+  // Returns what was taken, kg.
+  double take_from_bed(double x, double y, int cls, double kg) {
+    const long cell = reservoir.cell_at(x, y);
+    if (cell < 0) return 0.0;
+    double taken = reservoir.take(cell, cls, kg);
+    const DustSettings& d = *c.dust;
+    if (taken >= kg || !d.bed || d.bed->weights != BedWeights::mass) return taken;
+    ClusterStore& s = cloud.store;
+    if (!resting_index_built) {
+      resting_by_cell.clear();
+      for (std::size_t i = 0; i < s.size(); ++i)
+        if (is_resting(s.state[i]) && s.weight[i] > 0.0) {
+          const long ci = reservoir.cell_at(s.x[i], s.y[i]);
+          if (ci >= 0) resting_by_cell[ci * long(cloud.classes.size()) + s.size_class[i]].push_back(i);
+        }
+      resting_index_built = true;
+    }
+    auto it = resting_by_cell.find(cell * long(cloud.classes.size()) + cls);
+    if (it == resting_by_cell.end()) return taken;
+    CompensatedSum have;
+    for (std::size_t i : it->second)
+      if (is_resting(s.state[i])) have.add(s.mass(i));
+    if (!(have.value() > 0.0)) return taken;
+    const double fraction = std::min(1.0, (kg - taken) / have.value());
+    CompensatedSum removed;
+    for (std::size_t i : it->second)
+      if (is_resting(s.state[i])) {
+        const double before = s.mass(i);
+        s.weight[i] *= 1.0 - fraction;
+        removed.add(before - s.mass(i));
+      }
+    return taken + removed.value();
+  }
+
+  void give_to_bed(double x, double y, int cls, double kg) {
+    reservoir.give(reservoir.cell_at(x, y), cls, kg);
+  }
+
+  // Carries cluster j, which leaves the ground (or is born) at `s` into a step of length dt,
+  // on the exact frozen-flow path to the step's end, or to its next impact.
+  void fly_rest_of_step(std::size_t j, double s0, double dt, const Vec3& F, int count,
+                        std::priority_queue<PendingImpact, std::vector<PendingImpact>,
+                                            std::greater<PendingImpact>>& queue) {
+    ClusterStore& s = cloud.store;
+    const DustSettings& ds = *c.dust;
+    dust::FrozenFlowPath path;
+    path.x0 = {s.x[j], s.y[j], s.z[j]};
+    path.v0 = {s.vx[j], s.vy[j], s.vz[j]};
+    path.flow = F;
+    path.g = c.air.gravity_mps2;
+    const double rel = std::sqrt((path.v0[0] - F[0]) * (path.v0[0] - F[0]) +
+                                 (path.v0[1] - F[1]) * (path.v0[1] - F[1]) +
+                                 (path.v0[2] - F[2]) * (path.v0[2] - F[2]));
+    path.tau = dust::response_time(s.diameter[j], s.density[j], c.air.viscosity_pa_s,
+                                   c.air.density_kg_m3, rel, ds.drag);
+    const double rest = dt - s0;
+    s.history[j] = 0;  // Adams-Bashforth restarts at the next step
+    const std::optional<double> hit = rest > 0.0 ? path.ground_crossing(rest) : std::nullopt;
+    const double s_end = hit ? *hit : rest;
+    const Vec3 p = path.position(s_end), v = path.velocity(s_end);
+    s.x[j] = p[0];
+    s.y[j] = p[1];
+    s.vx[j] = v[0];
+    s.vy[j] = v[1];
+    s.vz[j] = v[2];
+    if (hit) {
+      s.z[j] = 0.0;
+      queue.push(PendingImpact{s0 + *hit, s.id[j], j, count + 1, F});
+    } else {
+      s.z[j] = p[2];
+      s.state[j] = p[2] < delta ? ClusterState::boundary_layer : ClusterState::airborne;
+    }
+  }
+
+  // One impact (SPEC 5): crater, rebound, ejecta, in the paper's particle mode or in cluster
+  // mode; the grains that leave the ground fly on to the step's end.
+  void process_impact(const PendingImpact& hit, double dt,
+                      std::priority_queue<PendingImpact, std::vector<PendingImpact>,
+                                          std::greater<PendingImpact>>& queue) {
+    ClusterStore& s = cloud.store;
+    const std::size_t j = hit.slot;
+    const double time = t + hit.s;
+    ++counters.impacts;
+    const DustSettings& ds = *c.dust;
+    if (!ds.bombardment) {
+      emit(EventKind::impact, time, j);
+      put_to_rest(j, time);
+      return;
+    }
+    const BombardmentSettings& b = *ds.bombardment;
+    const Vec3 v0 = {s.vx[j], s.vy[j], s.vz[j]};
+    const double d = s.diameter[j], rho_p = s.density[j];
+    const double grain_kg = rho_p * dust::kPi * d * d * d / 6.0;
+    const double speed = std::sqrt(v0[0] * v0[0] + v0[1] * v0[1] + v0[2] * v0[2]);
+    const double crater =  // Eq. 18
+        dust::crater_volume(speed, dust::impact_angle(v0), d, rho_p, b.plastic_pressure_pa);
+    const double nb = dust::ejected_grains(crater, d);  // Eq. 19
+    emit(EventKind::impact, time, j, 0, nb, crater);
+    const Vec3 vr = dust::rebound_velocity(v0, b.friction, b.restitution);  // Eq. 20
+    const double w = s.weight[j];
+    const int cls = s.size_class[j];
+    const double px = s.x[j], py = s.y[j];
+    if (hit.count >= b.max_impacts_per_step || !(vr[2] > 0.0)) {
+      put_to_rest(j, time);
+      return;
+    }
+    std::vector<Vec3> ejecta;    // velocities of the ejecta clusters to spawn
+    double ejecta_weight = 0.0;  // grains of each
+    Vec3 rebound{};
+    if (!(w > 0.0)) {
+      rebound = vr;  // a tracer: it rebounds and ejects nothing (it stands for no grain)
+    } else if (b.mode == BombardmentMode::particle) {
+      // The paper's model: an integer N by unbiased stochastic rounding, the N + 1 grains
+      // (the rebound one first) drawn from the normal of Eqs. 26 and 30 by Box-Muller.
+      long n = dust::stochastic_round(nb, uniform());
+      const long available = reservoir.cell_at(px, py) < 0
+                                 ? 0
+                                 : long(std::floor(reservoir.available_kg(reservoir.cell_at(px, py), cls) /
+                                                   (w * grain_kg)));
+      if (!ds.bed || ds.bed->weights != BedWeights::mass) n = std::min(n, available);
+      const dust::EjectaMoments m = dust::ejecta_moments(vr, double(n));
+      const Vec3 sd = {std::sqrt(m.variance[0]), std::sqrt(m.variance[1]), std::sqrt(m.variance[2])};
+      auto draw = [&] {
+        Vec3 v;
+        for (std::size_t i = 0; i < 3; ++i) v[i] = m.mean[i] + sd[i] * standard_normal();
+        return v;
+      };
+      rebound = draw();
+      ejecta_weight = w;
+      for (long k = 0; k < n; ++k) {
+        const Vec3 v = draw();
+        if (!(v[2] > 0.0)) {
+          ++counters.returned_to_bed;  // never leaves the bed: nothing is taken from it
+          continue;
+        }
+        const double taken = take_from_bed(px, py, cls, w * grain_kg);
+        if (taken < w * grain_kg) {  // the cell is exhausted (mass bed): give back the part
+          give_to_bed(px, py, cls, taken);
+          break;
+        }
+        ejecta.push_back(v);
+      }
+    } else {
+      // Cluster mode: fractional N_B as far as the cell's erodible mass allows; the rebound
+      // cluster (weight w) at the mean and K ejecta clusters sharing the w N_B grains with the
+      // mean and, together with it, the covariance of Eqs. 26 and 30 exactly.
+      const double taken = take_from_bed(px, py, cls, w * nb * grain_kg);
+      const double n = taken / (w * grain_kg);
+      const dust::EjectaMoments m = dust::ejecta_moments(vr, n);
+      rebound = m.mean;
+      if (n > 0.0) {
+        // The ejecta alone have variance V_Ri^2 / (N_B + 1): with the rebound grain at the
+        // mean the N_B + 1 grains have sigma_ii^2 = V_Ri^2 N_B / (N_B + 1)^2.
+        Vec3 var;
+        for (std::size_t i = 0; i < 3; ++i) var[i] = vr[i] * vr[i] / (n + 1.0);
+        if (b.spawning == EjectaSpawning::sigma_points) {
+          for (const Vec3& v : dust::tetrahedral_sigma_points(m.mean, var)) ejecta.push_back(v);
+        } else {
+          ejecta = sampled_with_exact_moments(b.ejecta_clusters, m.mean, var);
+        }
+        ejecta_weight = w * n / double(ejecta.size());
+        std::vector<Vec3> up;
+        for (const Vec3& v : ejecta) {
+          if (v[2] > 0.0) {
+            up.push_back(v);
+          } else {
+            ++counters.returned_to_bed;
+            give_to_bed(px, py, cls, ejecta_weight * grain_kg);
+          }
+        }
+        ejecta.swap(up);
+      }
+    }
+    // The rebounding cluster keeps its slot and id.
+    if (!(rebound[2] > 0.0)) {
+      put_to_rest(j, time);
+    } else {
+      s.vx[j] = rebound[0];
+      s.vy[j] = rebound[1];
+      s.vz[j] = rebound[2];
+      if (s.origin[j] != ClusterOrigin::placed || w > 0.0) s.origin[j] = ClusterOrigin::rebound;
+      ++counters.rebounds;
+      emit(EventKind::rebound, time, j);
+      fly_rest_of_step(j, hit.s, dt, hit.flow, hit.count, queue);
+    }
+    const std::uint64_t parent = s.id[j];
+    for (const Vec3& v : ejecta) {
+      const std::size_t k = s.add(px, py, 0.0, d, rho_p, ejecta_weight,
+                                  ClusterState::boundary_layer, ClusterOrigin::ejected, time, cls);
+      s.vx[k] = v[0];
+      s.vy[k] = v[1];
+      s.vz[k] = v[2];
+      ++counters.ejections;
+      emit(EventKind::ejection, time, k, parent);
+      fly_rest_of_step(k, hit.s, dt, hit.flow, 0, queue);
+    }
+  }
+
+  // K velocities drawn from the normal of mean mu and variances var, then shifted and scaled
+  // per axis so that their mean and (population) variance are mu and var exactly: the
+  // momentum and energy of Eqs. 25 and 27 hold for each impact, not only on average.
+  std::vector<Vec3> sampled_with_exact_moments(int K, const Vec3& mu, const Vec3& var) {
+    std::vector<Vec3> v;
+    v.resize(std::size_t(K));
+    for (auto& x : v)
+      for (std::size_t i = 0; i < 3; ++i) x[i] = standard_normal();
+    for (std::size_t i = 0; i < 3; ++i) {
+      double mean = 0.0, sq = 0.0;
+      for (const auto& x : v) mean += x[i];
+      mean /= double(K);
+      for (const auto& x : v) sq += (x[i] - mean) * (x[i] - mean);
+      const double sd = std::sqrt(sq / double(K));
+      const double scale = sd > 0.0 ? std::sqrt(var[i]) / sd : 0.0;
+      for (auto& x : v) x[i] = mu[i] + (x[i] - mean) * scale;
+    }
+    return v;
+  }
 };
+
+const char* event_kind_name(EventKind k) {
+  switch (k) {
+    case EventKind::entrainment: return "entrainment";
+    case EventKind::impact: return "impact";
+    case EventKind::rebound: return "rebound";
+    case EventKind::ejection: return "ejection";
+    case EventKind::deposition: return "deposition";
+    case EventKind::merge: return "merge";
+    case EventKind::exit: return "exit";
+  }
+  return "unknown";
+}
+
+long DustCounters::count(EventKind k) const {
+  switch (k) {
+    case EventKind::entrainment: return entrainments;
+    case EventKind::impact: return impacts;
+    case EventKind::rebound: return rebounds;
+    case EventKind::ejection: return ejections;
+    case EventKind::deposition: return depositions;
+    case EventKind::merge: return merges;
+    case EventKind::exit: return exits;
+  }
+  return 0;
+}
 
 double MassLedger::relative_imbalance() const {
   if (initial_kg <= 0.0) return 0.0;
@@ -93,6 +410,11 @@ const DustCounters& DustCloud::counters() const { return impl_->counters; }
 double DustCloud::bl_thickness_m() const { return impl_->delta; }
 const std::vector<std::uint64_t>& DustCloud::tracer_ids() const { return impl_->cloud.tracer_ids; }
 
+void DustCloud::add_event_callback(EventMask mask, EventCallback callback) {
+  impl_->callbacks.emplace_back(mask, std::move(callback));
+  impl_->wanted |= mask;
+}
+
 void DustCloud::step(double dt, const AirVelocity& air) {
   Impl& m = *impl_;
   ClusterStore& s = m.cloud.store;
@@ -101,12 +423,16 @@ void DustCloud::step(double dt, const AirVelocity& air) {
   const double rho = m.c.air.density_kg_m3, mu = m.c.air.viscosity_pa_s;
   const double g = m.c.air.gravity_mps2;
   const DustSettings& ds = *m.c.dust;
+  m.events.clear();
+  m.resting_index_built = false;
 
   // Where the carrier's velocity is needed: above a resting or boundary-layer cluster at the
   // boundary-layer edge (only u(delta) enters there), at an airborne one where it is. Clusters
   // that still rest on a bed site share that site's point.
-  std::vector<double> points;
-  std::vector<std::size_t> point_of(n);
+  std::vector<double>& points = m.points;
+  std::vector<std::size_t>& point_of = m.point_of;
+  points.clear();
+  point_of.resize(n);
   std::vector<long> site_point(m.cloud.sites.size(), -1);
   std::size_t count = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -123,12 +449,15 @@ void DustCloud::step(double dt, const AirVelocity& air) {
       points.insert(points.end(), {s.x[i], s.y[i], std::max(s.z[i], delta)});
     }
   }
-  std::vector<double> flow(points.size(), 0.0);
+  std::vector<double>& flow = m.flow;
+  flow.assign(points.size(), 0.0);
   if (count > 0) air(points.data(), count, flow.data());
 
   // Turbulent fluctuations for the clusters inside the boundary layer, drawn in slot order.
-  std::vector<long> draw_of(n, -1);
-  std::vector<double> zeta;
+  std::vector<long>& draw_of = m.draw_of;
+  std::vector<double>& zeta = m.zeta;
+  draw_of.assign(n, -1);
+  zeta.clear();
   if (ds.turbulence)
     for (std::size_t i = 0; i < n; ++i)
       if (s.state[i] == ClusterState::boundary_layer) {
@@ -136,7 +465,10 @@ void DustCloud::step(double dt, const AirVelocity& air) {
         for (int k = 0; k < 3; ++k) zeta.push_back(m.truncated_normal());
       }
 
-  std::vector<char> outcome(n, unchanged);
+  std::vector<char>& outcome = m.outcome;
+  outcome.assign(n, unchanged);
+  m.impact_s.resize(n);
+  m.impact_flow.resize(n);
   const auto& classes = m.cloud.classes;
 #pragma omp parallel for schedule(static)
   for (long long ii = 0; ii < static_cast<long long>(n); ++ii) {
@@ -198,6 +530,37 @@ void DustCloud::step(double dt, const AirVelocity& air) {
       step_y = (23.0 * V[1] - 16.0 * s.vy1[i] + 5.0 * s.vy2[i]) * dt / 12.0;
       step_z = (23.0 * V[2] - 16.0 * s.vz1[i] + 5.0 * s.vz2[i]) * dt / 12.0;
     }
+
+    // Does the path reach the ground inside the step? The Adams-Bashforth chord says so when
+    // it ends below z = 0; the exact frozen-flow path (SPEC 3) finds the crossing time to
+    // rounding (SPEC 7), and also catches an arc that dips below the ground and back.
+    std::optional<double> hit;
+    const double reach = std::max(std::abs(V[2]), std::abs(F[2] - g * tau)) * dt;
+    if (z0 + step_z <= 0.0 || z0 <= reach) {
+      dust::FrozenFlowPath path;
+      path.x0 = {s.x[i], s.y[i], z0};
+      path.v0 = {V[0], V[1], V[2]};
+      path.flow = {F[0], F[1], F[2]};
+      path.tau = tau;
+      path.g = g;
+      hit = path.ground_crossing(dt);
+      if (!hit && z0 + step_z <= 0.0) hit = step_z < 0.0 ? z0 / -step_z * dt : 0.0;
+      if (hit) {
+        const Vec3 p = path.position(*hit), v = path.velocity(*hit);
+        s.x[i] = p[0];
+        s.y[i] = p[1];
+        s.z[i] = 0.0;
+        s.vx[i] = v[0];
+        s.vy[i] = v[1];
+        s.vz[i] = std::min(v[2], 0.0);
+        s.history[i] = 0;
+        m.impact_s[i] = *hit;
+        m.impact_flow[i] = {F[0], F[1], F[2]};
+        outcome[i] = char(outcome[i] | impacted);
+        continue;
+      }
+    }
+
     s.vx2[i] = s.vx1[i];
     s.vy2[i] = s.vy1[i];
     s.vz2[i] = s.vz1[i];
@@ -209,30 +572,15 @@ void DustCloud::step(double dt, const AirVelocity& air) {
     s.vx[i] = dust::relaxed_velocity(V[0], F[0], decay);
     s.vy[i] = dust::relaxed_velocity(V[1], F[1], decay);
     s.vz[i] = dust::relaxed_velocity(V[2], F[2], decay) - g * tau * (1.0 - decay);
-
     const double z1 = z0 + step_z;
-    if (z1 <= 0.0) {
-      // The path reaches the ground inside the step: rest where it crosses z = 0 (SPEC 4).
-      const double f = step_z < 0.0 ? z0 / -step_z : 0.0;
-      s.x[i] += f * step_x;
-      s.y[i] += f * step_y;
-      s.z[i] = 0.0;
-      s.vx[i] = s.vy[i] = s.vz[i] = 0.0;
-      s.history[i] = 0;
-      s.state[i] = ClusterState::deposited;
-      outcome[i] = char(outcome[i] | deposited);
-    } else {
-      s.x[i] += step_x;
-      s.y[i] += step_y;
-      s.z[i] = z1;
-      s.state[i] = z1 < delta ? ClusterState::boundary_layer : ClusterState::airborne;
-    }
-    if (m.outside(s.x[i], s.y[i], s.z[i])) outcome[i] = char(outcome[i] | exited);
+    s.x[i] += step_x;
+    s.y[i] += step_y;
+    s.z[i] = z1;
+    s.state[i] = z1 < delta ? ClusterState::boundary_layer : ClusterState::airborne;
   }
 
-  // Serial bookkeeping, in slot order.
-  std::vector<char> keep(n, 1);
-  bool any_exit = false;
+  // Serial bookkeeping, in slot order: lift-offs, then the impacts in time order.
+  std::priority_queue<PendingImpact, std::vector<PendingImpact>, std::greater<PendingImpact>> queue;
   for (std::size_t i = 0; i < n; ++i) {
     if (outcome[i] == unchanged) continue;
     if (outcome[i] & lifted) {
@@ -244,18 +592,57 @@ void DustCloud::step(double dt, const AirVelocity& air) {
       const double r = std::hypot(s.x[i] - m.cloud.centre[0], s.y[i] - m.cloud.centre[1]);
       double& closest = m.closest_lift_off[std::size_t(s.size_class[i])];
       if (closest < 0.0 || r < closest) closest = r;
+      m.emit(EventKind::entrainment, m.t, i);
     }
-    if (outcome[i] & deposited) ++m.counters.depositions;
-    if (outcome[i] & exited) {
-      ++m.counters.exits;
-      m.exited_kg.add(s.mass(i));
-      m.exited_weight[std::size_t(s.size_class[i])] += s.weight[i];
-      keep[i] = 0;
-      any_exit = true;
-    }
+    if (outcome[i] & impacted) queue.push(PendingImpact{m.impact_s[i], s.id[i], i, 0, m.impact_flow[i]});
+  }
+  while (!queue.empty()) {
+    const PendingImpact hit = queue.top();
+    queue.pop();
+    m.process_impact(hit, dt, queue);
+  }
+
+  // Exits, at the step's end, over every cluster (those born this step included).
+  std::vector<char> keep(s.size(), 1);
+  bool any_exit = false;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (!m.outside(s.x[i], s.y[i], s.z[i])) continue;
+    ++m.counters.exits;
+    m.emit(EventKind::exit, m.t + dt, i);
+    m.exited_kg.add(s.mass(i));
+    m.exited_weight[std::size_t(s.size_class[i])] += s.weight[i];
+    keep[i] = 0;
+    any_exit = true;
   }
   if (any_exit) s.compact(keep);
   m.t += dt;
+
+  // Merging to the budget (SPEC 6), one event per call that merged anything: other_id is the
+  // number of groups merged, weight the clusters removed.
+  if (ds.merge) {
+    const dust::MergeStatistics ms = dust::merge_clusters(s, *ds.merge, m.t, m.merging_rng);
+    if (ms.groups > 0) {
+      m.counters.merges += ms.groups;
+      m.counters.merged_away += ms.clusters_before - ms.clusters_after;
+      m.last_merge = ms;
+      if (m.wanted & event_bit(EventKind::merge)) {
+        DustEvent e;
+        e.kind = EventKind::merge;
+        e.time_s = m.t;
+        e.other_id = std::uint64_t(ms.groups);
+        e.weight = double(ms.clusters_before - ms.clusters_after);
+        m.events.push_back(e);
+      }
+    }
+  }
+
+  if (!m.events.empty()) {
+    std::stable_sort(m.events.begin(), m.events.end(),
+                     [](const DustEvent& a, const DustEvent& b) { return a.time_s < b.time_s; });
+    for (const auto& [mask, callback] : m.callbacks)
+      for (const DustEvent& e : m.events)
+        if (mask & event_bit(e.kind)) callback(e);
+  }
 }
 
 std::vector<ClassStatistics> DustCloud::statistics() const {
@@ -291,16 +678,46 @@ std::vector<ClassStatistics> DustCloud::statistics() const {
   return out;
 }
 
+PopulationStatistics DustCloud::population() const {
+  const ClusterStore& s = impl_->cloud.store;
+  PopulationStatistics p;
+  std::array<CompensatedSum, 6> grains;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (!is_mobilised(s.state[i])) continue;
+    const std::size_t o = std::size_t(s.origin[i]);
+    if (o >= grains.size()) continue;
+    grains[o].add(s.weight[i]);
+    ++p.clusters[o];
+    ++p.mobilised_clusters;
+  }
+  for (std::size_t o = 0; o < grains.size(); ++o) {
+    p.grains[o] = grains[o].value();
+    p.represented_grains += p.grains[o];
+  }
+  return p;
+}
+
 MassLedger DustCloud::ledger() const {
   const Impl& m = *impl_;
   const ClusterStore& s = m.cloud.store;
   MassLedger l;
   l.initial_kg = m.initial_kg;
   l.exited_kg = m.exited_kg.value();
-  CompensatedSum mobilised, resting;
-  for (std::size_t i = 0; i < s.size(); ++i)
-    (is_mobilised(s.state[i]) ? mobilised : resting).add(s.mass(i));
+  CompensatedSum mobilised, bed, deposited, resting;
+  bed.add(m.reservoir.total_kg());
+  resting.add(m.reservoir.total_kg());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double kg = s.mass(i);
+    if (is_mobilised(s.state[i])) {
+      mobilised.add(kg);
+      continue;
+    }
+    (s.state[i] == ClusterState::bed ? bed : deposited).add(kg);
+    resting.add(kg);
+  }
   l.mobilised_kg = mobilised.value();
+  l.bed_kg = bed.value();
+  l.deposited_kg = deposited.value();
   l.resting_kg = resting.value();
   return l;
 }
