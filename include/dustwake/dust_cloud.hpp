@@ -87,8 +87,8 @@ struct DustCounters {
   long impacts = 0;       ///< paths that reached the ground
   long rebounds = 0;      ///< impacting clusters that left the ground again
   long ejections = 0;     ///< ejecta clusters spawned
-  /// Ejecta (particles, or clusters in cluster mode) whose vertical velocity was not
-  /// positive: they stay in the bed, no cluster is made (SPEC 5)
+  /// Ejecta (particles, or clusters in cluster mode) too slow to rise one grain diameter
+  /// (v_z^2 <= 2 g d; SPEC 5 says v_z <= 0): they stay in the bed, no cluster is made
   long returned_to_bed = 0;
   long merges = 0;        ///< groups merged into two (SPEC 6)
   long merged_away = 0;   ///< clusters removed by merging (net)

@@ -144,6 +144,16 @@ struct DustResult {
   MassLedger ledger;                     ///< at the end
   double max_relative_imbalance = 0.0;   ///< largest ledger imbalance over all steps
   DustCounters counters;
+  /// One row per step (the paper's Fig. 27): t_s, represented_grains, mobilised_clusters,
+  /// live_clusters, then grains_<origin> and clusters_<origin> of the mobilised clusters for
+  /// origin bed, entrained, rebound, ejected, merged, placed.
+  NumberTable population;
+  /// The events inside dust.events_window_s, in time order, at most dust.events_max_rows.
+  std::vector<DustEvent> events;
+  bool events_truncated = false;     ///< more events fell in the window than were kept
+  double represented_grains = 0.0;   ///< real grains of the mobilised clusters, at the end
+  std::size_t mobilised_clusters = 0;  ///< clusters in the boundary layer or airborne, at the end
+  std::size_t max_live_clusters = 0;   ///< largest clusters().size() over the run
   double mobilised_fraction = 0.0;   ///< all classes: mobilised / initial grains, at the end
   double first_mobilised_s = -1.0;   ///< earliest lift-off of any class, -1 if none
   double max_speed_mps = 0.0;        ///< largest cluster speed at the end
@@ -164,6 +174,8 @@ struct RunResult {
   bool interrupted = false;
   std::vector<FilamentSnapshot> wake;       ///< main run's wake at its end
   std::optional<DustResult> dust;           ///< when the case has [dust]
+  /// Peak resident memory of the process at the end of the run, MiB (VmHWM; 0 if unknown)
+  double peak_memory_mib = 0.0;
 };
 
 /// Runs the case as described at the top of this file. Throws CaseError when the case

@@ -248,7 +248,12 @@ struct DustCloud::Impl {
     const double w = s.weight[j];
     const int cls = s.size_class[j];
     const double px = s.x[j], py = s.y[j];
-    if (hit.count >= b.max_impacts_per_step || !(vr[2] > 0.0)) {
+    // A grain leaves the ground only if it can rise one diameter, v_z^2 > 2 g d (dustwake's
+    // addition, as saltation models trap a rebound below the surface roughness, e.g. Kok &
+    // Renno 2009): without it a grain would bounce ever lower and more often (a Zeno sequence),
+    // each shallow micro-impact ejecting grains by Eq. 18.
+    const double lift_off_vz = std::sqrt(2.0 * c.air.gravity_mps2 * d);
+    if (hit.count >= b.max_impacts_per_step || !(vr[2] > lift_off_vz)) {
       put_to_rest(j, time);
       return;
     }
@@ -277,7 +282,7 @@ struct DustCloud::Impl {
       ejecta_weight = w;
       for (long k = 0; k < n; ++k) {
         const Vec3 v = draw();
-        if (!(v[2] > 0.0)) {
+        if (!(v[2] > lift_off_vz)) {
           ++counters.returned_to_bed;  // never leaves the bed: nothing is taken from it
           continue;
         }
@@ -309,7 +314,7 @@ struct DustCloud::Impl {
         ejecta_weight = w * n / double(ejecta.size());
         std::vector<Vec3> up;
         for (const Vec3& v : ejecta) {
-          if (v[2] > 0.0) {
+          if (v[2] > lift_off_vz) {
             up.push_back(v);
           } else {
             ++counters.returned_to_bed;
@@ -320,7 +325,7 @@ struct DustCloud::Impl {
       }
     }
     // The rebounding cluster keeps its slot and id.
-    if (!(rebound[2] > 0.0)) {
+    if (!(rebound[2] > lift_off_vz)) {
       put_to_rest(j, time);
     } else {
       s.vx[j] = rebound[0];

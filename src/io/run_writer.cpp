@@ -119,6 +119,13 @@ JsonValue dust_json(const Case& c, const DustResult& d) {
   j["entrainments"] = d.counters.entrainments;
   j["depositions"] = d.counters.depositions;
   j["exits"] = d.counters.exits;
+  j["represented_grains"] = d.represented_grains;
+  j["mobilised_clusters"] = d.mobilised_clusters;
+  j["max_live_clusters"] = d.max_live_clusters;
+  j["returned_to_bed"] = d.counters.returned_to_bed;
+  JsonValue& merge = j["merge"] = JsonValue::object();
+  merge["groups"] = d.counters.merges;
+  merge["clusters_removed"] = d.counters.merged_away;
   j["output_times_s"] = number_array(c.dust->output_times_s);
   JsonValue& classes = j["classes"] = JsonValue::array();
   for (const DustClassResult& k : d.classes) {
@@ -157,6 +164,8 @@ JsonValue ledger_json(const DustResult& d) {
   JsonValue j = JsonValue::object();
   j["initial_kg"] = d.ledger.initial_kg;
   j["resting_kg"] = d.ledger.resting_kg;
+  j["bed_kg"] = d.ledger.bed_kg;
+  j["deposited_kg"] = d.ledger.deposited_kg;
   j["mobilised_kg"] = d.ledger.mobilised_kg;
   j["exited_kg"] = d.ledger.exited_kg;
   j["relative_imbalance"] = d.ledger.relative_imbalance();
@@ -196,8 +205,28 @@ PolyData cloud_polydata(const ClusterStore& s) {
   return pd;
 }
 
-void write_dust(const std::filesystem::path& dir, const DustResult& d) {
+// events.csv: one line per event of the window, the kind by name (SPEC 7).
+std::string events_csv(const DustResult& d) {
+  std::string out =
+      "time_s,kind,cluster_id,other_id,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,weight,mass_kg,"
+      "ejected_grains,crater_volume_m3\n";
+  char line[512];
+  for (const DustEvent& e : d.events) {
+    std::snprintf(line, sizeof line,
+                  "%.9g,%s,%llu,%llu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+                  e.time_s, event_kind_name(e.kind), (unsigned long long)e.cluster_id,
+                  (unsigned long long)e.other_id, e.position_m[0], e.position_m[1],
+                  e.position_m[2], e.velocity_mps[0], e.velocity_mps[1], e.velocity_mps[2],
+                  e.weight, e.mass_kg, e.ejected_grains, e.crater_volume_m3);
+    out += line;
+  }
+  return out;
+}
+
+void write_dust(const std::filesystem::path& dir, const Case& c, const DustResult& d) {
   write_file_atomically(dir / "dust_history.csv", history_csv(d.history));
+  write_file_atomically(dir / "dust_population.csv", history_csv(d.population));
+  if (c.dust->events_window_s) write_file_atomically(dir / "events.csv", events_csv(d));
   write_file_atomically(dir / "dust_height_histogram.csv", histogram_csv(d, d.height_histograms));
   write_file_atomically(dir / "dust_speed_histogram.csv", histogram_csv(d, d.speed_histograms));
   write_file_atomically(dir / "trajectories.csv", history_csv(d.trajectories));
@@ -234,12 +263,17 @@ JsonValue run_summary(const Case& c, const RunResult& result) {
   s["steps"] = result.steps;
   s["rhs_evaluations"] = result.rhs_evaluations;
   s["interrupted"] = result.interrupted;
+  s["peak_memory_mib"] = result.peak_memory_mib;
   s["case"] = c.source;
   s["version"] = DUSTWAKE_VERSION_STRING;
   if (result.ground_effect) s["ground_effect"] = ground_effect_json(*result.ground_effect);
   if (result.dust) {
     s["dust"] = dust_json(c, *result.dust);
     s["ledger"] = ledger_json(*result.dust);
+    JsonValue& events = s["events"] = JsonValue::object();
+    for (int k = 0; k < kEventKinds; ++k)
+      events[event_kind_name(EventKind(k))] = result.dust->counters.count(EventKind(k));
+    s["dust"]["events_csv_truncated"] = result.dust->events_truncated;
   }
   return s;
 }
@@ -267,7 +301,7 @@ void write_run(const std::filesystem::path& dir, const Case& c, const RunResult&
   write_file_atomically(dir / "history.csv", history_csv(result.history));
   write_file_atomically(dir / "groundwash.csv", groundwash_csv(result.groundwash));
   write_file_atomically(dir / "radial_velocity.csv", radial_velocity_csv(result));
-  if (result.dust) write_dust(dir, *result.dust);
+  if (result.dust) write_dust(dir, c, *result.dust);
   if (result.dust && c.output.spec_table)
     write_file_atomically(dir / "spec_8_2.md",
                           spec_table_markdown(c, direct_entrainment_statements(c, *result.dust)));

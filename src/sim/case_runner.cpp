@@ -15,6 +15,7 @@
 
 #include "dustwake/dust_cloud.hpp"
 #include "sim/dust_recorder.hpp"
+#include "sim/peak_memory.hpp"
 
 namespace dustwake {
 namespace {
@@ -413,6 +414,7 @@ RunResult run_case(const Case& c, const RunObserver& observer) {
 
   res.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  res.peak_memory_mib = sim::peak_resident_memory_mib();
   return res;
 }
 

@@ -50,7 +50,21 @@ void mobilised_histograms(const DustCloud& cloud, double t, std::vector<DustHist
   }
 }
 
-DustRecorder::DustRecorder(const Case& c, const DustCloud& cloud) : c_(c) {
+constexpr const char* kOriginNames[] = {"bed", "entrained", "rebound", "ejected", "merged", "placed"};
+
+DustRecorder::DustRecorder(const Case& c, DustCloud& cloud) : c_(c) {
+  r_.population.columns = {"t_s", "represented_grains", "mobilised_clusters", "live_clusters"};
+  for (const char* q : {"grains_", "clusters_"})
+    for (const char* o : kOriginNames) r_.population.columns.push_back(std::string(q) + o);
+  if (const auto& window = c.dust->events_window_s) {
+    const double t0 = (*window)[0], t1 = (*window)[1];
+    const std::size_t cap = std::size_t(c.dust->events_max_rows);
+    cloud.add_event_callback(kAllEvents, [this, t0, t1, cap](const DustEvent& e) {
+      if (e.time_s < t0 || e.time_s > t1) return;
+      if (r_.events.size() < cap) r_.events.push_back(e);
+      else r_.events_truncated = true;
+    });
+  }
   r_.history.columns.push_back("t_s");
   for (std::size_t k = 0; k < cloud.size_classes().size(); ++k)
     for (const char* q : {"mobilised_fraction", "ever_mobilised_fraction", "mean_height_m",
@@ -84,6 +98,14 @@ void DustRecorder::record(const DustCloud& cloud) {
   row.insert(row.end(), {initial > 0.0 ? mobilised / initial : 0.0,
                          double(cloud.clusters().size()), imbalance});
   r_.history.rows.push_back(std::move(row));
+
+  const PopulationStatistics p = cloud.population();
+  std::vector<double> pop{t, p.represented_grains, double(p.mobilised_clusters),
+                          double(cloud.clusters().size())};
+  for (double g : p.grains) pop.push_back(g);
+  for (std::size_t n : p.clusters) pop.push_back(double(n));
+  r_.population.rows.push_back(std::move(pop));
+  r_.max_live_clusters = std::max(r_.max_live_clusters, cloud.clusters().size());
 
   // Tracers are the first slots that are still present (compaction keeps the order).
   const ClusterStore& s = cloud.clusters();
@@ -129,6 +151,9 @@ DustResult DustRecorder::finish(const DustCloud& cloud) {
   r_.ledger = cloud.ledger();
   r_.counters = cloud.counters();
   r_.live_clusters = cloud.clusters().size();
+  const PopulationStatistics p = cloud.population();
+  r_.represented_grains = p.represented_grains;
+  r_.mobilised_clusters = p.mobilised_clusters;
   if (r_.snapshots.empty() || r_.snapshots.back().time_s != cloud.time())
     r_.snapshots.push_back({cloud.time(), cloud.clusters()});
   return std::move(r_);

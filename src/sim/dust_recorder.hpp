@@ -12,7 +12,8 @@ namespace dustwake::sim {
 
 class DustRecorder {
  public:
-  DustRecorder(const Case& c, const DustCloud& cloud);
+  /// Registers for the cloud's events when the case asks for events.csv.
+  DustRecorder(const Case& c, DustCloud& cloud);
   /// Records the cloud after a step (call once per step, and once before the first).
   void record(const DustCloud& cloud);
   /// The result at the end: final statistics and a last snapshot.
