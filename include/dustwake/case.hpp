@@ -124,6 +124,31 @@ struct OutputSettings {
   bool spec_table = false;
 };
 
+/// [visibility]: the pilot's view through the dust (SPEC 6a), computed at every dust output time
+/// and at the end of a run with [dust]. The eye is rotor 0's hub plus eye_offset_m (world axes),
+/// or eye_m when given (needed when the case has no rotor; without either nothing is computed).
+/// Rays fill a field of view of fov_horizontal_deg x fov_vertical_deg around the view axis in
+/// equal steps of azimuth and elevation, columns x rows rays; the view axis points at heading_deg
+/// (from +x, counterclockwise seen from above) and pitch_deg (above the horizontal; negative is
+/// down).
+struct VisibilitySettings {
+  bool enabled = true;                         ///< visibility.enabled: compute pilot views
+  Vec3Array eye_offset_m{1.5, 0.0, -1.0};      ///< visibility.eye_offset_m: eye - hub, m, each |.| <= 1000
+  std::optional<Vec3Array> eye_m;              ///< visibility.eye_m: absolute eye, m, z >= 0
+  double heading_deg = 0.0;                    ///< visibility.heading_deg: [-360, 360]
+  double pitch_deg = -15.0;                    ///< visibility.pitch_deg: [-90, 90]
+  double fov_horizontal_deg = 120.0;           ///< visibility.fov_horizontal_deg: (0, 360]
+  double fov_vertical_deg = 60.0;              ///< visibility.fov_vertical_deg: (0, 180]
+  int columns = 240;                           ///< visibility.columns: rays across, [1, 4000]
+  int rows = 120;                              ///< visibility.rows: rays down, [1, 4000]
+  /// visibility.cell_m: edge of the cubic cells the clusters' extinction is binned on, m,
+  /// [0.01, 100] (coarsened by whole factors when the cloud would need more than 2^24 cells)
+  double cell_m = 0.5;
+  /// visibility.extinction_efficiency: Q_ext, [0, 10]; 2 for grains much larger than the
+  /// wavelength (SPEC 6a)
+  double extinction_efficiency = 2.0;
+};
+
 /// [ground_effect]: run the case at each hub height (and out of ground effect) and compare.
 struct GroundEffectSweep {
   std::vector<double> z_over_R{0.75, 1.0, 1.5, 2.0};  ///< ground_effect.z_over_R, each in [0.3, 20]
@@ -140,6 +165,7 @@ struct Case {
   OutputSettings output;
   std::optional<GroundEffectSweep> ground_effect;
   std::optional<DustSettings> dust;  ///< [dust]: absent = no dust
+  VisibilitySettings visibility;     ///< [visibility]: used only with [dust]
 
   /// Boundary-layer edge height: ground.bl_thickness_m or 0.05 R of the first rotor (SPEC 2).
   double bl_thickness_m() const {

@@ -21,6 +21,7 @@
 
 #include "dustwake/case.hpp"
 #include "dustwake/dust_cloud.hpp"
+#include "dustwake/pilot_view.hpp"
 #include "dustwake/simulation.hpp"
 
 namespace dustwake {
@@ -148,6 +149,9 @@ struct DustResult {
   double first_mobilised_s = -1.0;   ///< earliest lift-off of any class, -1 if none
   double max_speed_mps = 0.0;        ///< largest cluster speed at the end
   std::size_t live_clusters = 0;     ///< clusters in the domain at the end (tracers included)
+  /// The pilot's view (SPEC 6a, [visibility]) at each snapshot's time; empty when
+  /// visibility.enabled is false or the case has neither a rotor nor visibility.eye_m.
+  std::vector<PilotView> pilot_views;
 };
 
 struct RunResult {

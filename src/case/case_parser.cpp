@@ -529,6 +529,27 @@ DustSettings read_dust(const Reporter& rep, const toml::table* table) {
   return d;
 }
 
+VisibilitySettings read_visibility(const Reporter& rep, const toml::table* table) {
+  Section s(rep, table, "visibility.", CaseTable::visibility);
+  VisibilitySettings v;
+  v.enabled = s.boolean("enabled", v.enabled);
+  v.eye_offset_m = s.vec3("eye_offset_m", v.eye_offset_m, closed(-1000, 1000), any_finite());
+  if (s.raw("eye_m"))
+    v.eye_m = s.vec3("eye_m", {0.0, 0.0, 0.0}, any_finite(),
+                     with_note(closed(0, kInf), "the ground is at z = 0"));
+  v.heading_deg = s.number("heading_deg", v.heading_deg, closed(-360, 360));
+  v.pitch_deg = s.number("pitch_deg", v.pitch_deg, closed(-90, 90));
+  v.fov_horizontal_deg = s.number("fov_horizontal_deg", v.fov_horizontal_deg, left_open(0, 360));
+  v.fov_vertical_deg = s.number("fov_vertical_deg", v.fov_vertical_deg, left_open(0, 180));
+  v.columns = static_cast<int>(s.integer("columns", v.columns, closed(1, 4000)));
+  v.rows = static_cast<int>(s.integer("rows", v.rows, closed(1, 4000)));
+  v.cell_m = s.number("cell_m", v.cell_m, closed(0.01, 100));
+  v.extinction_efficiency =
+      s.number("extinction_efficiency", v.extinction_efficiency, closed(0, 10));
+  s.finish();
+  return v;
+}
+
 }  // namespace
 
 Case parse_case(const std::string& toml_text, const std::vector<std::string>& overrides,
@@ -563,6 +584,7 @@ Case parse_case(const std::string& toml_text, const std::vector<std::string>& ov
   if (const toml::table* sweep = root.subtable("ground_effect"))
     c.ground_effect = read_ground_effect(rep, sweep);
   if (const toml::table* dust = root.subtable("dust")) c.dust = read_dust(rep, dust);
+  c.visibility = read_visibility(rep, root.subtable("visibility"));
   root.finish();
   return c;
 }

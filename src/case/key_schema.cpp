@@ -22,7 +22,8 @@ std::vector<Child> children_of(CaseTable table) {
               {"rotor", CaseTable::rotor, true},    {"wake", CaseTable::wake, false},
               {"ground", CaseTable::ground, false}, {"output", CaseTable::output, false},
               {"ground_effect", CaseTable::ground_effect, false},
-              {"dust", CaseTable::dust, false}};
+              {"dust", CaseTable::dust, false},
+              {"visibility", CaseTable::visibility, false}};
     case CaseTable::rotor:
       return {{"airfoil", CaseTable::airfoil, false}};
     case CaseTable::dust:
@@ -64,7 +65,8 @@ std::optional<UnknownKey> check_table(const toml::table& tbl, CaseTable kind,
 
 const std::vector<std::string>& case_table_keys(CaseTable table) {
   static const std::vector<std::string> root{"run",    "air",    "rotor",        "wake",
-                                             "ground", "output", "ground_effect", "dust"};
+                                             "ground", "output", "ground_effect", "dust",
+                                             "visibility"};
   static const std::vector<std::string> run{"duration_s", "seed", "threads"};
   static const std::vector<std::string> air{"density_kg_m3", "viscosity_pa_s", "gravity_mps2",
                                             "wind_mps"};
@@ -94,6 +96,10 @@ const std::vector<std::string>& case_table_keys(CaseTable table) {
   static const std::vector<std::string> dust_size_bin{"diameter_um", "mass_fraction"};
   static const std::vector<std::string> dust_cluster{"position_m", "velocity_mps", "diameter_um",
                                                      "density_kg_m3", "weight"};
+  static const std::vector<std::string> visibility{
+      "enabled",          "eye_offset_m", "eye_m",   "heading_deg",
+      "pitch_deg",        "fov_horizontal_deg",      "fov_vertical_deg",
+      "columns",          "rows",         "cell_m",  "extinction_efficiency"};
   switch (table) {
     case CaseTable::root: return root;
     case CaseTable::run: return run;
@@ -108,6 +114,7 @@ const std::vector<std::string>& case_table_keys(CaseTable table) {
     case CaseTable::dust_bed: return dust_bed;
     case CaseTable::dust_size_bin: return dust_size_bin;
     case CaseTable::dust_cluster: return dust_cluster;
+    case CaseTable::visibility: return visibility;
   }
   return root;  // unreachable: every enumerator is handled above
 }

@@ -13,6 +13,7 @@
 #include "io/csv_writer.hpp"
 #include "io/spec_table.hpp"
 #include "io/vtp_writer.hpp"
+#include "sim/pilot_view.hpp"
 
 namespace dustwake::io {
 namespace {
@@ -153,6 +154,44 @@ JsonValue dust_json(const Case& c, const DustResult& d) {
   return j;
 }
 
+// summary.json "visibility": the camera, the view at the end and one entry per view (SPEC 6a).
+JsonValue visibility_json(const Case& c, const std::vector<PilotView>& views) {
+  const VisibilitySettings& v = c.visibility;
+  JsonValue j = JsonValue::object();
+  j["obscured_fraction"] = views.back().obscured_fraction;
+  j["mean_transmittance"] = views.back().mean_transmittance;
+  j["obscured_below_transmittance"] = kObscuredBelow;
+  j["time_s"] = views.back().time_s;
+  j["heading_deg"] = v.heading_deg;
+  j["pitch_deg"] = v.pitch_deg;
+  j["fov_horizontal_deg"] = v.fov_horizontal_deg;
+  j["fov_vertical_deg"] = v.fov_vertical_deg;
+  j["columns"] = v.columns;
+  j["rows"] = v.rows;
+  j["extinction_efficiency"] = v.extinction_efficiency;
+  if (!c.rotors.empty()) {  // for the rotor-disk edge line of the plots
+    const RotorSpec& r = c.rotors.front();
+    j["disk_radius_m"] = r.radius_m;
+    j["disk_center_m"] = number_array({r.hub_m[0], r.hub_m[1], r.hub_m[2]});
+    j["disk_velocity_mps"] =
+        number_array({r.hub_velocity_mps[0], r.hub_velocity_mps[1], r.hub_velocity_mps[2]});
+  }
+  JsonValue& list = j["views"] = JsonValue::array();
+  for (const PilotView& p : views) {
+    JsonValue& e = list.push_back(JsonValue::object());
+    e["time_s"] = p.time_s;
+    e["file"] = sim::pilot_view_file_name(p);
+    e["eye_m"] = number_array({p.camera.eye_m[0], p.camera.eye_m[1], p.camera.eye_m[2]});
+    e["view_axis"] = number_array({std::cos(p.camera.pitch_rad) * std::cos(p.camera.heading_rad),
+                                   std::cos(p.camera.pitch_rad) * std::sin(p.camera.heading_rad),
+                                   std::sin(p.camera.pitch_rad)});
+    e["cell_m"] = p.cell_m;
+    e["obscured_fraction"] = p.obscured_fraction;
+    e["mean_transmittance"] = p.mean_transmittance;
+  }
+  return j;
+}
+
 JsonValue ledger_json(const DustResult& d) {
   JsonValue j = JsonValue::object();
   j["initial_kg"] = d.ledger.initial_kg;
@@ -201,6 +240,8 @@ void write_dust(const std::filesystem::path& dir, const DustResult& d) {
   write_file_atomically(dir / "dust_height_histogram.csv", histogram_csv(d, d.height_histograms));
   write_file_atomically(dir / "dust_speed_histogram.csv", histogram_csv(d, d.speed_histograms));
   write_file_atomically(dir / "trajectories.csv", history_csv(d.trajectories));
+  for (const PilotView& v : d.pilot_views)
+    write_file_atomically(dir / sim::pilot_view_file_name(v), sim::pilot_view_csv(v));
   for (std::size_t k = 0; k < d.snapshots.size(); ++k) {
     const CloudSnapshot& snap = d.snapshots[k];
     char name[64];
@@ -240,6 +281,8 @@ JsonValue run_summary(const Case& c, const RunResult& result) {
   if (result.dust) {
     s["dust"] = dust_json(c, *result.dust);
     s["ledger"] = ledger_json(*result.dust);
+    if (!result.dust->pilot_views.empty())
+      s["visibility"] = visibility_json(c, result.dust->pilot_views);
   }
   return s;
 }

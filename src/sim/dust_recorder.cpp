@@ -6,6 +6,8 @@
 #include <limits>
 #include <string>
 
+#include "sim/pilot_view.hpp"
+
 namespace dustwake::sim {
 namespace {
 
@@ -131,6 +133,7 @@ DustResult DustRecorder::finish(const DustCloud& cloud) {
   r_.live_clusters = cloud.clusters().size();
   if (r_.snapshots.empty() || r_.snapshots.back().time_s != cloud.time())
     r_.snapshots.push_back({cloud.time(), cloud.clusters()});
+  r_.pilot_views = pilot_views(c_, r_.snapshots);  // SPEC 6a, src/sim/pilot_view.cpp
   return std::move(r_);
 }
 
