@@ -150,7 +150,13 @@ if(DUSTWAKE_BUILD_CLI)
   target_include_directories(dustwake_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_options(dustwake_cli PRIVATE ${DUSTWAKE_WARNINGS})
   target_link_libraries(dustwake_cli PRIVATE dustwake)
+  # `dustwake plot` and `report` run tools/dustwake_plot.py (Python 3 with matplotlib): found
+  # at ../share/dustwake/tools from the installed program, else in this source tree.
+  target_compile_definitions(dustwake_cli PRIVATE
+    DUSTWAKE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    DUSTWAKE_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
   install(TARGETS dustwake_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(PROGRAMS tools/dustwake_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/dustwake/tools)
 endif()
 
 # Installed package: find_package(dustwake CONFIG) gives dustwake::dustwake.

@@ -46,3 +46,46 @@ if(DUSTWAKE_BUILD_EXAMPLES)
                          FAIL_REGULAR_EXPRESSION "nan|NaN")
   endif()
 endif()
+
+# The plots and the report (tools/dustwake_plot.py through `dustwake plot`, `report` and
+# `run --plot`), registered only where a Python 3 with matplotlib is found now: elsewhere
+# they are not run, and configure says so.
+if(DUSTWAKE_BUILD_CLI)
+  set(DUSTWAKE_PLOT_PYTHON "")
+  set(_dustwake_python_candidates)
+  if(DEFINED ENV{DUSTWAKE_PYTHON})
+    list(APPEND _dustwake_python_candidates "$ENV{DUSTWAKE_PYTHON}")
+  endif()
+  find_program(DUSTWAKE_PYTHON3_ON_PATH python3)
+  if(DUSTWAKE_PYTHON3_ON_PATH)
+    list(APPEND _dustwake_python_candidates "${DUSTWAKE_PYTHON3_ON_PATH}")
+  endif()
+  list(APPEND _dustwake_python_candidates /usr/bin/python3)
+  foreach(_py IN LISTS _dustwake_python_candidates)
+    execute_process(COMMAND "${_py}" -c "import matplotlib, numpy"
+                    RESULT_VARIABLE _rc OUTPUT_QUIET ERROR_QUIET)
+    if(_rc EQUAL 0)
+      set(DUSTWAKE_PLOT_PYTHON "${_py}")
+      break()
+    endif()
+  endforeach()
+  if(DUSTWAKE_PLOT_PYTHON)
+    message(STATUS "dustwake: plot tests use ${DUSTWAKE_PLOT_PYTHON} (matplotlib found)")
+    set(_plot_work ${CMAKE_CURRENT_BINARY_DIR}/plot_test)
+    foreach(_t run_plot figures skipped report errors)
+      add_test(NAME "plot: ${_t}"
+        COMMAND ${DUSTWAKE_PLOT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plot/test_plots.py
+                $<TARGET_FILE:dustwake_cli> ${_plot_work} ${_t})
+      set_tests_properties("plot: ${_t}" PROPERTIES LABELS plot TIMEOUT 120)
+      if(_t STREQUAL "run_plot")
+        set_tests_properties("plot: ${_t}" PROPERTIES FIXTURES_SETUP dustwake_plot_run)
+      else()
+        set_tests_properties("plot: ${_t}" PROPERTIES FIXTURES_REQUIRED dustwake_plot_run)
+      endif()
+    endforeach()
+  else()
+    message(WARNING "dustwake: no python3 with matplotlib found (tried "
+            "${_dustwake_python_candidates}): the plot and report tests are NOT registered. "
+            "Install it with: apt-get install python3-matplotlib, then reconfigure.")
+  endif()
+endif()

@@ -672,8 +672,10 @@ class Judge:
         k = self.cls(10)
         what = "10 um: lifted and suspended, except under the hub (none within 0.25 R)"
         radius = self.run.radius()
-        if k >= 0 and radius:
-            f3 = self.history(k, "mobilised_fraction", 3)
+        f3 = self.history(k, "mobilised_fraction", 3) if k >= 0 else float("nan")
+        if k >= 0 and radius and not math.isfinite(f3):
+            rows.append((S, what, "lifted; none under the hub", "run shorter than 3 s", "n/a"))
+        elif k >= 0 and radius:
             closest = self.classes[k].get("closest_lift_off_m", -1)
             rmin = closest / radius if closest is not None and closest >= 0 else float("nan")
             rows.append((S, what, "lifted; none under the hub",
@@ -710,19 +712,23 @@ class Judge:
             rows.append(na(S, what, "100, 50, 500, 1000, 10"))
 
         H = "Heights at 3 s (Figs. 17, 18)"
-        heights, falling, previous = [], True, float("inf")
+        heights, falling, previous, missing = [], True, float("inf"), False
         for um in (10, 50, 100, 500, 1000):
             k = self.cls(um)
             if k < 0:
                 continue
             h = self.history(k, "mean_height_m", 3)
             heights.append("%g um: %.3g m" % (um, h))
+            missing = missing or not math.isfinite(h)
             falling = falling and h < previous
             previous = h
         what = ("Larger particles stay lower (mean height of the mobilised at 3 s falls with "
                 "diameter from 10 um up)")
-        rows.append((H, what, "falls", ", ".join(heights), verdict(falling)) if heights
-                    else na(H, what, "falls"))
+        if heights and missing:
+            rows.append((H, what, "falls", "run shorter than 3 s", "n/a"))
+        else:
+            rows.append((H, what, "falls", ", ".join(heights), verdict(falling)) if heights
+                        else na(H, what, "falls"))
         for um, lo, hi, what, paper, target, rule in (
                 (10, 3.0, 4.0, "10 um between 3 and 4 m at 3 s (under 5%)", "< 5%", 0.05, 0),
                 (10, 4.5, 5.0, "10 um between 4.5 and 5 m at 3 s (0.55%; pass within a factor 3)",

@@ -34,14 +34,17 @@ std::string option_value(const std::vector<std::string>& args, std::size_t& i,
 Verb parse_verb(const std::string& word) {
   if (word == "run") return Verb::run;
   if (word == "check") return Verb::check;
+  if (word == "plot") return Verb::plot;
+  if (word == "report") return Verb::report;
   if (word == "help" || word == "--help" || word == "-h") return Verb::help;
   if (word == "version" || word == "--version" || word == "-V") return Verb::version;
   if (ends_with(word, ".toml"))
     throw UsageError("unknown command '" + word + "'; did you mean 'dustwake run " + word + "'?");
   const std::string near =
-      suggestion(word, {"run", "check", "help", "version", "--help", "--version"});
+      suggestion(word, {"run", "check", "plot", "report", "help", "version", "--help",
+                        "--version"});
   throw UsageError("unknown command '" + word + "'" +
-                   (near.empty() ? std::string("; the commands are run and check")
+                   (near.empty() ? std::string("; the commands are run, check, plot and report")
                                  : "; did you mean '" + near + "'?") +
                    " (see 'dustwake --help')");
 }
@@ -57,13 +60,29 @@ Arguments parse_arguments(const std::vector<std::string>& args) {
     return out;
   }
   const bool run = out.verb == Verb::run;
+  const bool plotting = out.verb == Verb::plot || out.verb == Verb::report;
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
       out.verb = Verb::help;
       return out;
     }
-    if (run && (a == "--out" || a == "-o" || a.rfind("--out=", 0) == 0)) {
+    if (plotting) {
+      if (a == "--out" || a == "-o" || a.rfind("--out=", 0) == 0) {
+        out.plot_out = option_value(args, i, a == "-o" ? "-o" : "--out");
+        if (out.plot_out->empty()) throw UsageError("--out needs a path");
+      } else if (a.size() > 1 && a[0] == '-') {
+        const std::string near = suggestion(a.substr(0, a.find('=')), {"--out", "--help"});
+        throw UsageError("unknown option '" + a + "' for '" + args[0] + "'" +
+                         (near.empty() ? std::string() : "; did you mean '" + near + "'?"));
+      } else {
+        out.run_dirs.push_back(a);
+      }
+      continue;
+    }
+    if (run && a == "--plot") {
+      out.plot = true;
+    } else if (run && (a == "--out" || a == "-o" || a.rfind("--out=", 0) == 0)) {
       out.out_dir = option_value(args, i, a == "-o" ? "-o" : "--out");
       if (out.out_dir.empty()) throw UsageError("--out needs a directory");
     } else if (a == "--set" || a.rfind("--set=", 0) == 0) {
@@ -73,7 +92,7 @@ Arguments parse_arguments(const std::vector<std::string>& args) {
       out.overrides.push_back(kv);
     } else if (a.size() > 1 && a[0] == '-') {
       const std::vector<std::string> options =
-          run ? std::vector<std::string>{"--out", "--set", "--help"}
+          run ? std::vector<std::string>{"--out", "--set", "--plot", "--help"}
               : std::vector<std::string>{"--set", "--help"};
       const std::string near = suggestion(a.substr(0, a.find('=')), options);
       throw UsageError("unknown option '" + a + "' for '" + args[0] + "'" +
@@ -84,6 +103,13 @@ Arguments parse_arguments(const std::vector<std::string>& args) {
       out.case_path = a;
     }
   }
+  if (out.verb == Verb::plot && out.run_dirs.size() != 1)
+    throw UsageError(out.run_dirs.empty()
+                         ? "'plot' needs a run directory: dustwake plot RUN_DIR"
+                         : "'plot' takes one run directory (got " +
+                               std::to_string(out.run_dirs.size()) + "); 'report' takes several");
+  if (out.verb == Verb::report && out.run_dirs.empty())
+    throw UsageError("'report' needs a run directory: dustwake report RUN_DIR [RUN_DIR ...]");
   if (out.verb == Verb::check && !out.case_path)
     throw UsageError("'check' needs a case file: dustwake check CASE.toml");
   return out;
@@ -93,8 +119,10 @@ std::string help_text() {
   return R"(dustwake - helicopter brownout: free-vortex wake of rotors in ground effect
 
 Usage:
-  dustwake run [CASE.toml] [--out DIR] [--set KEY=VALUE ...]
+  dustwake run [CASE.toml] [--out DIR] [--set KEY=VALUE ...] [--plot]
   dustwake check CASE.toml [--set KEY=VALUE ...]
+  dustwake plot RUN_DIR [--out FIGURE_DIR]
+  dustwake report RUN_DIR [RUN_DIR ...] [--out FILE.html]
   dustwake --help | --version
 
 Commands:
@@ -103,16 +131,26 @@ Commands:
           the built-in Bo105 hover case at z/R = 1 is run. Writes summary.json,
           history.csv, groundwash.csv, radial_velocity.csv and wake.vtp into DIR.
   check   Validate a case file and describe it in one line.
+  plot    Write PNG figures of a run directory into RUN_DIR/figures (wake, groundwash,
+          radial profiles, dust cloud, histograms, histories, trajectories, pilot's
+          views); figures whose input files are absent are skipped and listed.
+  report  Write one self-contained HTML page (default RUN_DIR/report.html of the first
+          run): the case, the summary numbers, the SPEC 8.2 statements for the paper's
+          reference cases, and the figures.
+  plot and report need python3 with matplotlib (apt-get install python3-matplotlib).
 
 Options:
-  -o, --out DIR       output directory (default: dustwake-out)
+  -o, --out DIR       output directory (default: dustwake-out); for plot the figure
+                      directory, for report the HTML file
+  --plot              run: plot the outputs when the run has finished
   --set KEY=VALUE     override a case value before validation, VALUE in TOML syntax,
                       e.g. --set run.duration_s=1.5 --set rotor.0.hub_m=[0,0,9.8]
   -h, --help          show this help
   -V, --version       show the version
 
 Ctrl-C stops a run at the next step and still writes what finished (exit status 130).
-Exit status: 0 success, 1 run-time failure, 2 invalid case or command line.
+Exit status: 0 success, 1 run-time failure, 2 invalid case, command line or run
+directory, 3 plotting tools missing (python3 with matplotlib).
 )";
 }
 

@@ -15,13 +15,18 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class Verb { help, version, run, check };
+enum class Verb { help, version, run, check, plot, report };
 
 struct Arguments {
   Verb verb = Verb::help;
   std::optional<std::string> case_path;  ///< run: optional (default case), check: required
   std::string out_dir = "dustwake-out";  ///< run --out
   std::vector<std::string> overrides;    ///< --set key=value, in order
+  bool plot = false;                     ///< run --plot: plot the run's outputs afterwards
+  std::vector<std::string> run_dirs;     ///< plot: exactly one, report: one or more
+  /// plot --out: the figure directory (default RUN_DIR/figures); report --out: the HTML file
+  /// (default RUN_DIR/report.html of the first run directory)
+  std::optional<std::string> plot_out;
 };
 
 /// Parses argv[1..] (without the program name). Throws UsageError.

@@ -1,20 +1,26 @@
-// The dustwake command: `run` a case, `check` a case file, --help, --version.
+// The dustwake command: `run` a case, `check` a case file, `plot` and `report` a run
+// directory, --help, --version.
 //
-// Exit status: 0 success, 1 run-time failure, 2 invalid case or command line, 130 when a
-// run was stopped by Ctrl-C (after writing the outputs of what finished, as shells expect
-// 128 + SIGINT).
+// Exit status: 0 success, 1 run-time failure, 2 invalid case, command line or run directory,
+// 3 plotting tools missing (python3 with matplotlib), 130 when a run was stopped by Ctrl-C
+// (after writing the outputs of what finished, as shells expect 128 + SIGINT).
 #include <exception>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli/arguments.hpp"
 #include "cli/interrupt.hpp"
+#include "cli/plotting.hpp"
 #include "cli/report.hpp"
 #include "dustwake/case.hpp"
 #include "dustwake/run.hpp"
 #include "dustwake/version.hpp"
+#include "io/atomic_file.hpp"
 #include "io/progress.hpp"
 #include "io/run_writer.hpp"
 
@@ -33,6 +39,38 @@ int check(const cli::Arguments& args) {
   const Case c = load(args);
   std::cout << c.source << ": ok\n" << cli::describe_case(c) << "\n";
   return 0;
+}
+
+// case.toml in the run directory: the case file's text (or the default case's), headed by
+// where it came from and the --set overrides that were applied on top of it.
+void write_case_copy(const cli::Arguments& args) {
+  std::string text = default_case_text();
+  if (args.case_path) {
+    std::ifstream in(*args.case_path, std::ios::binary);
+    std::ostringstream all;
+    all << in.rdbuf();
+    text = all.str();
+  }
+  std::string head = "# The case of this run: " +
+                     (args.case_path ? *args.case_path : std::string("<default>")) + "\n";
+  if (!args.overrides.empty()) {
+    head += "# with these overrides applied on top (dustwake run --set):\n";
+    for (const std::string& o : args.overrides) head += "#   " + o + "\n";
+  }
+  io::write_file_atomically(std::filesystem::path(args.out_dir) / "case.toml", head + "\n" + text);
+}
+
+int plot(const cli::Arguments& args) {
+  std::vector<std::string> script_args{"plot", args.run_dirs.front()};
+  if (args.plot_out) script_args.insert(script_args.end(), {"--out", *args.plot_out});
+  return cli::run_plot_script(script_args, args.run_dirs);
+}
+
+int report(const cli::Arguments& args) {
+  std::vector<std::string> script_args{"report"};
+  script_args.insert(script_args.end(), args.run_dirs.begin(), args.run_dirs.end());
+  if (args.plot_out) script_args.insert(script_args.end(), {"--out", *args.plot_out});
+  return cli::run_plot_script(script_args, args.run_dirs);
 }
 
 int run(const cli::Arguments& args) {
@@ -64,8 +102,15 @@ int run(const cli::Arguments& args) {
   if (progress && !result.interrupted) progress->finish();
   progress.reset();  // ends an open terminal line before the report
   io::write_run(args.out_dir, c, result);
+  write_case_copy(args);
   cli::print_run_report(std::cout, c, result, args.out_dir);
-  return result.interrupted ? kExitInterrupted : 0;
+  if (result.interrupted) return kExitInterrupted;
+  if (args.plot) {
+    cli::Arguments p;
+    p.run_dirs = {args.out_dir};
+    return plot(p);
+  }
+  return 0;
 }
 
 }  // namespace
@@ -83,6 +128,8 @@ int main(int argc, char** argv) {
         return 0;
       case cli::Verb::check: return check(args);
       case cli::Verb::run: return run(args);
+      case cli::Verb::plot: return plot(args);
+      case cli::Verb::report: return report(args);
     }
   } catch (const cli::UsageError& e) {
     std::cerr << "dustwake: error: " << e.what() << "\n";

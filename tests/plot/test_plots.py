@@ -1,0 +1,243 @@
+#!/usr/bin/env python3
+"""CTest tests of `dustwake plot`, `dustwake report` and `dustwake run --plot`.
+
+    test_plots.py DUSTWAKE_BINARY WORK_DIR TEST
+
+TEST is one of:
+  run_plot   runs tests/plot/small_case.toml with `dustwake run --plot` into WORK_DIR/run
+             (the fixture of the others) and checks that the figures were written
+  figures    every figure of the run is a PNG of its stated size and not blank
+  skipped    figures whose inputs are absent are skipped and named; dust_population.csv,
+             when present, gives its figure
+  report     the report of the run (with and without spec_8_2.md) lists every SPEC 8.2
+             statement and embeds the figures
+  errors     a missing run directory, a directory without summary.json, a malformed file and
+             a Python without matplotlib give clear errors and their exit statuses
+"""
+
+import os
+import shutil
+import struct
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+FIGURE_SIZE = (800, 600)   # tools/dustwake_plot.py FIGURE_SIZE_PX
+PILOT_SIZE = (1000, 500)   # tools/dustwake_plot.py PILOT_SIZE_PX
+PIXEL_VARIANCE_FLOOR = 1e-3  # of the grey level in [0, 1]; a blank canvas has 0
+
+# The figures the small run must give: its output time is 0.15 s (snapshot at 0.153 s), it
+# ends at 0.301 s, and two origins (entrained, placed) are in the air.
+EXPECTED = [
+    "wake_top.png", "wake_side.png", "groundwash_contour.png", "groundwash_profiles.png",
+    "radial_velocity.png", "cloud_top_t0.153.png", "cloud_side_t0.153.png",
+    "cloud_origin_t0.153.png", "cloud_top_end.png", "cloud_side_end.png",
+    "cloud_origin_end.png", "dust_height_histogram_t0.153.png",
+    "dust_speed_histogram_t0.153.png", "dust_mean_height.png", "dust_mean_speed.png",
+    "dust_mobilised_history.png", "trajectories.png", "mobilised_fraction.png",
+    "pilot_view_t0.153.png", "pilot_view_t0.301.png",
+]
+
+# One phrase of every statement of SPEC 8.2, written from SPEC.md itself.
+SPEC_8_2_PHRASES = [
+    # Ground effect, Eq. 1, at the five heights
+    "1.3333", "1.1250", "1.0667", "1.0286", "1.0159", "z/R = 0.5", "z/R = 2",
+    # Groundwash
+    "Very small under the disk", "about 32 m/s", "r/R = 1.5",
+    # Mobilisation
+    "1 um: nothing mobilised at 2 s and 3 s", "10 um: lifted and suspended, except under the hub",
+    "100 um: the largest mobilised fraction", "First mobilised in the order 100, 50, 500, 1000, 10",
+    # Heights at 3 s
+    "Larger particles stay lower", "10 um between 3 and 4 m", "10 um between 4.5 and 5 m",
+    "100 um concentrated within 0.5 m", "1000 um within 0.25 m",
+    # Speeds at 3 s
+    "10 um between 10 and 14 m/s", "100 um between 10 and 14 m/s",
+    "1000 um mostly between 2 and 4 m/s",
+    # Bombardment
+    "Direct entrainment from about 0.38 s", "Bombardment about 0.10 s after",
+    "Exponential growth after about 1 s", "About 1.7e7 particles at 2.2 s", "Speeds up to 34 m/s",
+    "Cloud shape unchanged by bombardment", "No mobilisation at 1 um",
+    # Multi-rotor
+    "Coaxial counter-rotating", "Side-by-side",
+]
+
+
+def fail(msg):
+    print("FAIL: " + msg)
+    sys.exit(1)
+
+
+def check(cond, msg):
+    if not cond:
+        fail(msg)
+
+
+def run(cmd, env=None):
+    full_env = dict(os.environ)
+    full_env.update(env or {})
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                       env=full_env)
+    return p.returncode, p.stdout
+
+
+def png_size(path):
+    with open(path, "rb") as f:
+        head = f.read(24)
+    check(head[:8] == b"\x89PNG\r\n\x1a\n", "%s is not a PNG (signature)" % path)
+    check(head[12:16] == b"IHDR", "%s: first chunk is not IHDR" % path)
+    return struct.unpack(">II", head[16:24])
+
+
+def pixel_variance(path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.image as mpimg
+    img = mpimg.imread(path)
+    grey = img[..., :3].mean(axis=2) if img.ndim == 3 else img
+    return float(grey.var())
+
+
+def test_run_plot(binary, work):
+    out = os.path.join(work, "run")
+    shutil.rmtree(out, ignore_errors=True)
+    rc, text = run([binary, "run", os.path.join(HERE, "small_case.toml"), "--out", out, "--plot"])
+    print(text[-3000:])
+    check(rc == 0, "dustwake run --plot exited %d" % rc)
+    for name in ("summary.json", "wake.vtp", "case.toml", "pilot_view_t0.301.csv"):
+        check(os.path.isfile(os.path.join(out, name)), "the run wrote no " + name)
+    check("skipped dust_population.png: no dust_population.csv" in text,
+          "the absent dust_population.csv is not reported as skipped")
+    for name in EXPECTED:
+        check(os.path.isfile(os.path.join(out, "figures", name)), "--plot wrote no " + name)
+
+
+def test_figures(binary, work):
+    fig_dir = os.path.join(work, "run", "figures")
+    check(os.path.isdir(fig_dir), "no figures: the run_plot test must run first")
+    made = sorted(f for f in os.listdir(fig_dir) if f.endswith(".png"))
+    for name in EXPECTED:
+        check(name in made, "figure %s missing (made: %s)" % (name, ", ".join(made)))
+    for name in made:
+        path = os.path.join(fig_dir, name)
+        size = png_size(path)
+        want = PILOT_SIZE if name.startswith("pilot_view_") else FIGURE_SIZE
+        check(size == want, "%s is %dx%d pixels, expected %dx%d" % ((name,) + size + want))
+        var = pixel_variance(path)
+        check(var > PIXEL_VARIANCE_FLOOR, "%s looks blank (pixel variance %.2g)" % (name, var))
+        print("ok %-36s %dx%d variance %.4f" % ((name,) + size + (var,)))
+    print("%d figures checked" % len(made))
+
+
+def copy_run(work, name):
+    dst = os.path.join(work, name)
+    shutil.rmtree(dst, ignore_errors=True)
+    shutil.copytree(os.path.join(work, "run"), dst, ignore=shutil.ignore_patterns("figures"))
+    return dst
+
+
+def test_skipped(binary, work):
+    d = copy_run(work, "skipped")
+    for name in ("wake.vtp", "groundwash.csv", "trajectories.csv"):
+        os.remove(os.path.join(d, name))
+    # The bombardment work's population file: t_s and per-origin grains and live clusters.
+    with open(os.path.join(d, "dust_population.csv"), "w") as f:
+        f.write("t_s,entrained_grains,rebound_grains,entrained_clusters,rebound_clusters\n")
+        for i in range(20):
+            t = 0.05 * i
+            f.write("%g,%g,%g,%d,%d\n" % (t, 1e3 * (1 + i) ** 2, 10.0 * (1 + i) ** 3,
+                                          100 + 10 * i, 5 + i))
+    rc, text = run([binary, "plot", d])
+    print(text)
+    check(rc == 0, "dustwake plot exited %d" % rc)
+    for name, why in (("wake_top.png, wake_side.png", "no wake.vtp"),
+                      ("groundwash_contour.png, groundwash_profiles.png", "no groundwash.csv"),
+                      ("trajectories.png", "no trajectories.csv")):
+        check("skipped %s: %s" % (name, why) in text, "not reported as skipped: " + name)
+    figs = os.path.join(d, "figures")
+    for name in ("wake_top.png", "groundwash_contour.png", "trajectories.png"):
+        check(not os.path.exists(os.path.join(figs, name)), name + " made without its input")
+    pop = os.path.join(figs, "dust_population.png")
+    check(os.path.isfile(pop), "dust_population.csv gave no dust_population.png")
+    check(png_size(pop) == FIGURE_SIZE, "dust_population.png has the wrong size")
+    check(pixel_variance(pop) > PIXEL_VARIANCE_FLOOR, "dust_population.png looks blank")
+    # --out puts the figures elsewhere
+    other = os.path.join(work, "other_figures")
+    shutil.rmtree(other, ignore_errors=True)
+    rc, _ = run([binary, "plot", d, "--out", other])
+    check(rc == 0 and os.path.isfile(os.path.join(other, "dust_population.png")),
+          "plot --out did not write into the given directory")
+
+
+def check_report(path, with_spec_md):
+    with open(path) as f:
+        page = f.read()
+    check(page.startswith("<!DOCTYPE html>"), path + " is not an HTML page")
+    check("SPEC 8.2" in page, "the report has no SPEC 8.2 table")
+    missing = [p for p in SPEC_8_2_PHRASES if p not in page]
+    check(not missing, "the report lacks SPEC 8.2 statements: " + "; ".join(missing))
+    check(page.count("data:image/png;base64,") >= len(EXPECTED),
+          "the report embeds %d figures" % page.count("data:image/png;base64,"))
+    check("src=\"figures/" not in page and "src=\"/" not in page,
+          "the report links files instead of embedding them")
+    check("bo105_main" in page and "obscured_fraction" in page, "summary numbers missing")
+    check("# The case of this run" in page, "the case (case.toml) is not in the report")
+    check(("spec_8_2.md and summary.json" in page) == with_spec_md, "wrong source of the table")
+    for mark in ("pass", "miss", "n/a"):
+        check(mark in page, "no '%s' verdict in the table" % mark)
+
+
+def test_report(binary, work):
+    d = copy_run(work, "report")
+    rc, text = run([binary, "report", d])
+    print(text)
+    check(rc == 0, "dustwake report exited %d" % rc)
+    check_report(os.path.join(d, "report.html"), True)
+    # Without spec_8_2.md the table is built from summary.json (and dust_history.csv).
+    os.remove(os.path.join(d, "spec_8_2.md"))
+    out = os.path.join(work, "two_runs.html")
+    rc, text = run([binary, "report", d, os.path.join(work, "run"), "--out", out])
+    check(rc == 0, "dustwake report of two runs exited %d" % rc)
+    check_report(out, True)  # the second run still has its spec_8_2.md
+    rc, _ = run([binary, "report", d, "--out", out])
+    check(rc == 0, "dustwake report exited %d" % rc)
+    check_report(out, False)
+
+
+def test_errors(binary, work):
+    missing = os.path.join(work, "no_such_run")
+    for verb in ("plot", "report"):
+        rc, text = run([binary, verb, missing])
+        check(rc == 2 and missing in text, "%s of a missing directory: rc %d, %r" % (verb, rc, text))
+    empty = os.path.join(work, "empty_dir")
+    os.makedirs(empty, exist_ok=True)
+    rc, text = run([binary, "plot", empty])
+    check(rc == 2 and "summary.json" in text, "plot of a directory without summary.json: %r" % text)
+    broken = copy_run(work, "broken")
+    with open(os.path.join(broken, "groundwash.csv"), "w") as f:
+        f.write("x_m,y_m\n1,oops\n")
+    rc, text = run([binary, "plot", broken])
+    check(rc == 2 and "groundwash.csv" in text and "Traceback" not in text,
+          "a malformed CSV: rc %d, %r" % (rc, text[-500:]))
+    rc, text = run([binary, "plot", os.path.join(work, "run")],
+                   env={"DUSTWAKE_PYTHON": os.path.join(work, "no_python3")})
+    check(rc == 3 and "apt-get install python3-matplotlib" in text,
+          "without python3: rc %d, %r" % (rc, text))
+    rc, text = run([binary, "plot"])
+    check(rc == 2 and "run directory" in text, "plot without a directory: %r" % text)
+
+
+def main():
+    if len(sys.argv) != 4:
+        print(__doc__)
+        return 2
+    binary, work, test = sys.argv[1], sys.argv[2], sys.argv[3]
+    os.makedirs(work, exist_ok=True)
+    tests = {"run_plot": test_run_plot, "figures": test_figures, "skipped": test_skipped,
+             "report": test_report, "errors": test_errors}
+    tests[test](binary, work)
+    print("PASS " + test)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
