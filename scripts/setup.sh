@@ -8,9 +8,10 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 # Everything the build needs. OpenMP (libgomp) comes with g++ in build-essential; gfortran
-# builds the Fortran module and example (the rest builds without it).
+# builds the Fortran module and example (the rest builds without it); python3-matplotlib
+# (with numpy) is for `dustwake plot` and `dustwake report` and their tests only.
 packages=(build-essential cmake libeigen3-dev libsundials-dev libboost-dev doctest-dev
-          libtomlplusplus-dev gfortran)
+          libtomlplusplus-dev gfortran python3-matplotlib)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -218,7 +218,7 @@ class Plotter:
             return False
         return True
 
-    # -- wake geometry (wake.vtp)
+    # -- wake geometry (wake.vtp, the paper's Fig. 5)
     def wake(self):
         if not self.need("wake_top.png, wake_side.png", "wake.vtp"):
             return
@@ -253,7 +253,7 @@ class Plotter:
             fig.colorbar(lc, ax=ax, label="|circulation| (m^2/s)")
             self.save(fig, name, "Wake geometry at the end, %s (%d segments)" % (view, len(segs)))
 
-    # -- groundwash (groundwash.csv)
+    # -- groundwash (groundwash.csv, the paper's Figs. 10, 11)
     def groundwash(self):
         if not self.need("groundwash_contour.png, groundwash_profiles.png", "groundwash.csv"):
             return
@@ -299,6 +299,28 @@ class Plotter:
         ax.legend()
         self.save(fig, "groundwash_profiles.png", "Groundwash profiles through the hub" + at)
 
+    # -- ground effect (summary.json ground_effect, the paper's Fig. 3)
+    def ground_effect(self):
+        points = self.run.summary.get("ground_effect")
+        if not points:
+            self.skip("ground_effect.png", "no ground_effect in summary.json")
+            return
+        np = self.np
+        z = [p["z_over_R"] for p in points]
+        fig, ax = self.figure()
+        ax.plot(z, [p["thrust_ratio_constant_power"] for p in points], "o-",
+                label="dustwake, constant power")
+        ax.plot(z, [p["thrust_ratio_constant_collective"] for p in points], "s--",
+                label="dustwake, constant collective")
+        zz = np.linspace(max(0.3, min(z + [0.5]) * 0.9), max(z + [2.0]) * 1.05, 200)
+        ax.plot(zz, 1.0 / (1.0 - (1.0 / (4.0 * zz)) ** 2), "k-", lw=1,
+                label="Cheeseman & Bennett, 1/(1 - (R/4z)^2)")  # paper Eq. 1
+        ax.set_xlabel("hub height z/R (-)")
+        ax.set_ylabel("thrust ratio T_IGE / T_OGE (-)")
+        ax.grid(True, alpha=0.3)
+        ax.legend()
+        self.save(fig, "ground_effect.png", "Thrust in ground effect")
+
     # -- radial velocity (radial_velocity.csv, the paper's Fig. 7)
     def radial(self):
         if not self.need("radial_velocity.png", "radial_velocity.csv"):
@@ -316,7 +338,7 @@ class Plotter:
         ax.legend()
         self.save(fig, "radial_velocity.png", "Radial-velocity profiles")
 
-    # -- dust cloud (dust_t*.vtp, dust.vtp)
+    # -- dust cloud (dust_t*.vtp, dust.vtp; the paper's Figs. 14, 15, 18, 28)
     def snapshots(self):
         """(time label, time in s or None, file) of the cloud snapshots, in time order."""
         out = []
@@ -461,7 +483,7 @@ class Plotter:
             ax.text(0.5, 0.5, "no tracers", transform=ax.transAxes, ha="center")
         self.save(fig, "trajectories.png", "Tracked grains (%d tracers)" % len(tracers))
 
-    # -- population by origin (dust_population.csv, written by the bombardment work)
+    # -- population by origin (dust_population.csv, written by the bombardment work; Fig. 27)
     def population(self):
         if not self.need("dust_population.png", "dust_population.csv"):
             return
@@ -486,7 +508,7 @@ class Plotter:
                     ax.set_yscale("log")
         self.save(fig, "dust_population.png", "Represented grains and live clusters by origin")
 
-    # -- mobilised fraction against diameter (summary.json dust.classes)
+    # -- mobilised fraction against diameter (summary.json dust.classes; Fig. 16)
     def mobilised(self):
         classes = self.run.dust().get("classes")
         if not classes:
@@ -579,7 +601,7 @@ class Plotter:
                       % (view.get("time_s", 0.0), vis["heading_deg"], vis["pitch_deg"]))
 
     def all(self):
-        for step in (self.wake, self.groundwash, self.radial, self.cloud, self.histograms,
+        for step in (self.wake, self.groundwash, self.ground_effect, self.radial, self.cloud, self.histograms,
                      self.histories, self.trajectories, self.population, self.mobilised,
                      self.pilot):
             step()
@@ -839,7 +861,7 @@ def spec_statements(run):
     else:
         rows.append(na(G, what, "falls"))
 
-    W = "Groundwash at z = delta (Figs. 5-7)"
+    W = "Groundwash at z = delta (Figs. 7, 10, 11)"
     g = s.get("groundwash") or {}
     peak, under, r_out = (g.get("max_mean_speed_mps"), g.get("under_hub_max_mps"),
                           g.get("r_of_azimuthal_max_over_R"))

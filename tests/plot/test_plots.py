@@ -7,8 +7,8 @@ TEST is one of:
   run_plot   runs tests/plot/small_case.toml with `dustwake run --plot` into WORK_DIR/run
              (the fixture of the others) and checks that the figures were written
   figures    every figure of the run is a PNG of its stated size and not blank
-  skipped    figures whose inputs are absent are skipped and named; dust_population.csv,
-             when present, gives its figure
+  skipped    figures whose inputs are absent are skipped and named; dust_population.csv and
+             a summary with ground_effect, when present, give their figures
   report     the report of the run (with and without spec_8_2.md) lists every SPEC 8.2
              statement and embeds the figures
   errors     a missing run directory, a directory without summary.json, a malformed file and
@@ -146,6 +146,16 @@ def test_skipped(binary, work):
             t = 0.05 * i
             f.write("%g,%g,%g,%d,%d\n" % (t, 1e3 * (1 + i) ** 2, 10.0 * (1 + i) ** 3,
                                           100 + 10 * i, 5 + i))
+    # A ground-effect sweep's results, as a run with [ground_effect] writes them.
+    import json
+    with open(os.path.join(d, "summary.json")) as f:
+        summary = json.load(f)
+    summary["ground_effect"] = [
+        {"z_over_R": z, "thrust_ratio_constant_power": 1 + 0.07 / z,
+         "thrust_ratio_constant_collective": 1 + 0.05 / z, "cheeseman_bennett": 1.0,
+         "relative_difference_constant_power": 0.0} for z in (0.75, 1.0, 1.5, 2.0)]
+    with open(os.path.join(d, "summary.json"), "w") as f:
+        json.dump(summary, f)
     rc, text = run([binary, "plot", d])
     print(text)
     check(rc == 0, "dustwake plot exited %d" % rc)
@@ -156,10 +166,11 @@ def test_skipped(binary, work):
     figs = os.path.join(d, "figures")
     for name in ("wake_top.png", "groundwash_contour.png", "trajectories.png"):
         check(not os.path.exists(os.path.join(figs, name)), name + " made without its input")
-    pop = os.path.join(figs, "dust_population.png")
-    check(os.path.isfile(pop), "dust_population.csv gave no dust_population.png")
-    check(png_size(pop) == FIGURE_SIZE, "dust_population.png has the wrong size")
-    check(pixel_variance(pop) > PIXEL_VARIANCE_FLOOR, "dust_population.png looks blank")
+    for name in ("dust_population.png", "ground_effect.png"):
+        path = os.path.join(figs, name)
+        check(os.path.isfile(path), "no " + name)
+        check(png_size(path) == FIGURE_SIZE, name + " has the wrong size")
+        check(pixel_variance(path) > PIXEL_VARIANCE_FLOOR, name + " looks blank")
     # --out puts the figures elsewhere
     other = os.path.join(work, "other_figures")
     shutil.rmtree(other, ignore_errors=True)
