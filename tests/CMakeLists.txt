@@ -72,7 +72,7 @@ if(DUSTWAKE_BUILD_CLI)
   if(DUSTWAKE_PLOT_PYTHON)
     message(STATUS "dustwake: plot tests use ${DUSTWAKE_PLOT_PYTHON} (matplotlib found)")
     set(_plot_work ${CMAKE_CURRENT_BINARY_DIR}/plot_test)
-    foreach(_t run_plot figures skipped report errors)
+    foreach(_t run_plot figures skipped report no_rotor errors)
       add_test(NAME "plot: ${_t}"
         COMMAND ${DUSTWAKE_PLOT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plot/test_plots.py
                 $<TARGET_FILE:dustwake_cli> ${_plot_work} ${_t})

@@ -133,6 +133,18 @@ def read_vtp(path):
     return arrays
 
 
+def denull(value):
+    """summary.json writes a non-finite number as null: back to nan, so that every number
+    formats and compares (nan compares false) without a case of its own."""
+    if value is None:
+        return float("nan")
+    if isinstance(value, dict):
+        return {k: denull(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [denull(v) for v in value]
+    return value
+
+
 class Run:
     """A run directory: its summary and the paths of its files."""
 
@@ -146,7 +158,7 @@ class Run:
         if not os.path.exists(summary):
             raise InputError("%s has no summary.json: not a dustwake run directory "
                              "(or the run has not finished)" % path)
-        self.summary = read_json(summary)
+        self.summary = denull(read_json(summary))
         if not isinstance(self.summary, dict):
             raise InputError("%s: expected a JSON object" % summary)
 
@@ -233,6 +245,9 @@ class Plotter:
             idx = conn[start:end]
             segs.extend((idx[i], idx[i + 1]) for i in range(len(idx) - 1))
             start = end
+        if not segs:
+            self.skip("wake_top.png, wake_side.png", "wake.vtp has no filaments")
+            return
         gamma = np.abs(v.get("gamma", np.zeros(len(segs))))[:len(segs)]
         for name, (a, b), labels, view in (
                 ("wake_top.png", (0, 1), ("x (m)", "y (m)"), "top view"),
@@ -261,6 +276,10 @@ class Plotter:
         g = read_csv(self.run.file("groundwash.csv"))
         count = len(g["x_m"])
         n = int(round(math.sqrt(count)))
+        if count == 0:
+            self.skip("groundwash_contour.png, groundwash_profiles.png",
+                      "groundwash.csv has no grid points (a case without rotors)")
+            return
         if n < 2 or n * n != count:
             self.skip("groundwash_contour.png", "groundwash.csv is not a square grid")
             return
@@ -327,6 +346,9 @@ class Plotter:
             return
         r = read_csv(self.run.file("radial_velocity.csv"))
         z = r.get("z_over_R", [])
+        if not z or not any(name.startswith("Vr_over_vh_r") for name in r):
+            self.skip("radial_velocity.png", "radial_velocity.csv has no profiles")
+            return
         fig, ax = self.figure()
         for name, values in r.items():
             if name.startswith("Vr_over_vh_r"):
@@ -467,8 +489,11 @@ class Plotter:
         if not self.need("trajectories.png", "trajectories.csv"):
             return
         d = read_csv(self.run.file("trajectories.csv"))
-        fig, ax = self.figure()
         tracers = sorted(set(int(v) for v in d.get("tracer", [])))
+        if not tracers:
+            self.skip("trajectories.png", "trajectories.csv has no tracers")
+            return
+        fig, ax = self.figure()
         for tr in tracers:
             rows = [i for i, v in enumerate(d["tracer"]) if int(v) == tr]
             r = [math.hypot(d["x_m"][i], d["y_m"][i]) for i in rows]
@@ -477,10 +502,7 @@ class Plotter:
         ax.set_xlabel("distance from the origin's vertical r (m)")
         ax.set_ylabel("height z (m)")
         ax.grid(True, alpha=0.3)
-        if tracers:
-            ax.legend(fontsize=7, ncol=2)
-        else:
-            ax.text(0.5, 0.5, "no tracers", transform=ax.transAxes, ha="center")
+        ax.legend(fontsize=7, ncol=2)
         self.save(fig, "trajectories.png", "Tracked grains (%d tracers)" % len(tracers))
 
     # -- population by origin (dust_population.csv, written by the bombardment work; Fig. 27)

@@ -11,6 +11,7 @@ TEST is one of:
              a summary with ground_effect, when present, give their figures
   report     the report of the run (with and without spec_8_2.md) lists every SPEC 8.2
              statement and embeds the figures
+  no_rotor   a run without a rotor plots and reports, skipping the rotor's figures
   errors     a missing run directory, a directory without summary.json, a malformed file and
              a Python without matplotlib give clear errors and their exit statuses
 """
@@ -214,6 +215,27 @@ def test_report(binary, work):
     check_report(out, False)
 
 
+def test_no_rotor(binary, work):
+    out = os.path.join(work, "no_rotor")
+    shutil.rmtree(out, ignore_errors=True)
+    rc, text = run([binary, "run", os.path.join(HERE, "no_rotor_case.toml"), "--out", out,
+                    "--plot"])
+    print(text[-2500:])
+    check(rc == 0 and "Traceback" not in text, "run --plot without a rotor: rc %d" % rc)
+    for line in ("skipped wake_top.png, wake_side.png: wake.vtp has no filaments",
+                 "skipped radial_velocity.png: radial_velocity.csv has no profiles",
+                 "skipped trajectories.png: trajectories.csv has no tracers"):
+        check(line in text, "not reported: " + line)
+    figs = os.path.join(out, "figures")
+    for name in ("cloud_top_end.png", "pilot_view_t0.050.png", "dust_mean_height.png"):
+        check(os.path.isfile(os.path.join(figs, name)), "no " + name)
+    rc, text = run([binary, "report", out])
+    check(rc == 0, "report without a rotor: rc %d, %s" % (rc, text))
+    with open(os.path.join(out, "report.html")) as f:
+        page = f.read()
+    check("Not one of the paper's reference cases" in page, "a SPEC 8.2 table for a rotorless run")
+
+
 def test_errors(binary, work):
     missing = os.path.join(work, "no_such_run")
     for verb in ("plot", "report"):
@@ -244,7 +266,7 @@ def main():
     binary, work, test = sys.argv[1], sys.argv[2], sys.argv[3]
     os.makedirs(work, exist_ok=True)
     tests = {"run_plot": test_run_plot, "figures": test_figures, "skipped": test_skipped,
-             "report": test_report, "errors": test_errors}
+             "report": test_report, "no_rotor": test_no_rotor, "errors": test_errors}
     tests[test](binary, work)
     print("PASS " + test)
     return 0
