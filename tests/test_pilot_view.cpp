@@ -114,6 +114,13 @@ TEST_CASE("pilot view: a uniform box of clusters gives Beer-Lambert exp(-sigma L
   CHECK(grid.sigma_at_cell(8, 0, 2) == doctest::Approx(sigma));
   CHECK(grid.sigma_at_cell(100, 0, 2) == 0.0);
 
+  // A grid that must fit in fewer cells doubles its edge and keeps the extinction per volume:
+  // the 1 m cells from z = 1 to 2 hold eight full 0.5 m cells each.
+  const ExtinctionGrid coarse(s, h, q, 1000);
+  CHECK(coarse.cell_m() == 2 * h);
+  CHECK(coarse.optical_depth({0.0, 0.25, 1.5}, {1, 0, 0}, 100.0) ==
+        doctest::Approx(sigma * 6.0).epsilon(1e-12));
+
   // Obscured: T < 0.5 where sigma L > ln 2.
   int obscured = 0;
   for (double t : v.transmittance) obscured += t < 0.5 ? 1 : 0;
