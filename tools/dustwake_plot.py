@@ -260,9 +260,11 @@ class Plotter:
                 ax.set_xlim(pts[:, a].min() - 0.5, pts[:, a].max() + 0.5)
                 ax.set_ylim(min(pts[:, b].min(), 0.0) - 0.5, pts[:, b].max() + 0.5)
             if b == 2:
+                # Not to scale: a wake spread along the ground is far wider than high.
                 ax.axhline(0.0, color="saddlebrown", lw=1.5, label="ground z = 0")
                 ax.legend(loc="upper right")
-            ax.set_aspect("equal", adjustable="datalim")
+            else:
+                ax.set_aspect("equal", adjustable="datalim")
             ax.set_xlabel(labels[0])
             ax.set_ylabel(labels[1])
             fig.colorbar(lc, ax=ax, label="|circulation| (m^2/s)")
