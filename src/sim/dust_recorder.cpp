@@ -6,6 +6,8 @@
 #include <limits>
 #include <string>
 
+#include "sim/pilot_view.hpp"
+
 namespace dustwake::sim {
 namespace {
 
@@ -156,6 +158,7 @@ DustResult DustRecorder::finish(const DustCloud& cloud) {
   r_.mobilised_clusters = p.mobilised_clusters;
   if (r_.snapshots.empty() || r_.snapshots.back().time_s != cloud.time())
     r_.snapshots.push_back({cloud.time(), cloud.clusters()});
+  r_.pilot_views = pilot_views(c_, r_.snapshots);  // SPEC 6a, src/sim/pilot_view.cpp
   return std::move(r_);
 }
 
