@@ -922,7 +922,7 @@ def spec_statements(run):
                  verdict(t0 >= 0 and abs(t0 - 0.38) <= 0.1)) if c100
                 else na(B, what, "0.38 s"))
     splash_cols = [k for k in (population or {}) if k != "t_s" and "cluster" not in k
-                   and ("rebound" in k or "eject" in k)]
+                   and ("rebound" in k or "eject" in k)]  # grains_rebound, grains_ejected
     what = "Bombardment about 0.10 s after direct entrainment"
     if population and splash_cols and c100 and t0 is not None and t0 >= 0:
         first = next((t for i, t in enumerate(population["t_s"])
@@ -932,7 +932,10 @@ def spec_statements(run):
                                                     abs(first - t0 - 0.10) <= 0.1)))
     else:
         rows.append(na(B, what, "0.10 s later", "needs dust_population.csv (bombardment)"))
-    grain_cols = [k for k in (population or {}) if k != "t_s" and "cluster" not in k]
+    # dustwake's dust_population.csv: represented_grains and grains_<origin>; other files:
+    # every column that is not a time or a cluster count.
+    grain_cols = [k for k in (population or {}) if k.startswith("grains_")] or \
+        [k for k in (population or {}) if k != "t_s" and "cluster" not in k]
     what = "Exponential growth after about 1 s"
     rows.append(na(B, what, "from about 1 s", "needs dust_population.csv (bombardment)")
                 if not grain_cols else (B, what, "from about 1 s", "see dust_population.png",
@@ -940,7 +943,8 @@ def spec_statements(run):
     what = "About 1.7e7 particles at 2.2 s (pass within a factor 3)"
     if grain_cols and population["t_s"] and population["t_s"][-1] >= 2.2 - 1e-3:
         i = min(range(len(population["t_s"])), key=lambda j: abs(population["t_s"][j] - 2.2))
-        total = sum(population[k][i] for k in grain_cols)
+        total = population["represented_grains"][i] if "represented_grains" in population \
+            else sum(population[k][i] for k in grain_cols)
         rows.append((B, what, "1.7e7", "%.3g" % total, verdict(1.7e7 / 3 < total < 3 * 1.7e7)))
     else:
         rows.append(na(B, what, "1.7e7", "needs dust_population.csv reaching 2.2 s"))

@@ -77,7 +77,8 @@ struct BombardmentSettings {
 };
 
 /// dust.merge: keeps the live-cluster count under a budget (SPEC 6, velocity-coincidence pair
-/// merge). The table's presence switches merging on.
+/// merge). The table's presence switches merging on; bombardment in cluster mode always merges
+/// (with these defaults when the table is absent), since every impact there spawns clusters.
 struct MergeSettings {
   long budget = 1000000;          ///< budget: live clusters above which a pass merges, [10, 1e9]
   long per_cell_cap = 64;         ///< per_cell_cap: clusters per cell, class and state, [3, 1e9]

@@ -3,8 +3,11 @@
 // velocities. Plain functions of numbers, SI units, each testable against its closed form.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+
+#include <boost/math/special_functions/erf.hpp>
 
 #include "dust/grain_physics.hpp"
 
@@ -77,6 +80,33 @@ inline std::array<Vec3, 4> tetrahedral_sigma_points(const Vec3& mean, const Vec3
   for (std::size_t k = 0; k < 4; ++k)
     for (std::size_t i = 0; i < 3; ++i) p[k][i] = mean[i] + sign[k][i] * std::sqrt(variance[i]);
   return p;
+}
+
+/// The part of a normal N(mu, sd^2) above a: its share P(X > a) and the mean and variance of
+/// X given X > a (Johnson, Kotz & Balakrishnan 1994, ch. 13): with alpha = (a - mu)/sd and
+/// lambda = phi(alpha) / (1 - Phi(alpha)), mean mu + sd lambda, variance
+/// sd^2 (1 + alpha lambda - lambda^2).
+struct TruncatedNormal {
+  double share = 0.0, mean = 0.0, variance = 0.0;
+};
+inline TruncatedNormal truncated_above(double mu, double sd, double a) {
+  TruncatedNormal t;
+  const double alpha = (a - mu) / sd;
+  t.share = 0.5 * std::erfc(alpha / std::sqrt(2.0));
+  if (!(t.share > 0.0)) return t;
+  const double phi = std::exp(-0.5 * alpha * alpha) / std::sqrt(2.0 * kPi);
+  const double lambda = phi / t.share;
+  t.mean = mu + sd * lambda;
+  t.variance = std::max(0.0, sd * sd * (1.0 + alpha * lambda - lambda * lambda));
+  return t;
+}
+
+/// A standard normal variate conditioned on X > alpha from a uniform u in [0, 1), by inverting
+/// the upper tail: X = sqrt(2) erfc^-1(2 (1 - u) Q(alpha)), Q(alpha) = P(X > alpha).
+inline double normal_quantile_above(double alpha, double u) {
+  const double q = 0.5 * std::erfc(alpha / std::sqrt(2.0));
+  const double z = std::clamp(2.0 * (1.0 - u) * q, 1e-300, 2.0 - 1e-16);
+  return std::sqrt(2.0) * boost::math::erfc_inv(z);
 }
 
 /// Unbiased stochastic rounding: floor(x) + 1 with probability frac(x), for x >= 0 and a

@@ -37,6 +37,7 @@ struct PendingImpact {
   std::size_t slot;
   int count;
   Vec3 flow;
+  bool born_this_step;  // a cluster of ejecta born at an impact of this step
   bool operator>(const PendingImpact& o) const { return s != o.s ? s > o.s : id > o.id; }
 };
 
@@ -59,6 +60,9 @@ struct DustCloud::Impl {
   boost::random::normal_distribution<double> normal{0.0, 1.0};
   dust::GroundReservoir reservoir;
   dust::MergeStatistics last_merge;
+  // [dust.merge], or its defaults in cluster mode: each impact there spawns several clusters,
+  // so their number multiplies every hop and only merging holds it.
+  std::optional<MergeSettings> merge;
   std::vector<std::pair<EventMask, EventCallback>> callbacks;
   EventMask wanted = 0;               // union of the callbacks' masks
   std::vector<DustEvent> events;      // this step's, delivered at its end
@@ -82,6 +86,9 @@ struct DustCloud::Impl {
     closest_lift_off.assign(cloud.classes.size(), -1.0);
     exited_weight.assign(cloud.classes.size(), 0.0);
     const DustSettings& d = *cs.dust;
+    merge = d.merge;
+    if (!merge && d.bombardment && d.bombardment->mode == BombardmentMode::cluster)
+      merge = MergeSettings{};
     if (d.bombardment && d.bed) {
       // The erodible column below the bed's surface sample (unit weights); with mass weights
       // the bed clusters carry it already (ground_reservoir.hpp).
@@ -187,6 +194,7 @@ struct DustCloud::Impl {
   // Carries cluster j, which leaves the ground (or is born) at `s` into a step of length dt,
   // on the exact frozen-flow path to the step's end, or to its next impact.
   void fly_rest_of_step(std::size_t j, double s0, double dt, const Vec3& F, int count,
+                        bool born_this_step,
                         std::priority_queue<PendingImpact, std::vector<PendingImpact>,
                                             std::greater<PendingImpact>>& queue) {
     ClusterStore& s = cloud.store;
@@ -213,7 +221,7 @@ struct DustCloud::Impl {
     s.vz[j] = v[2];
     if (hit) {
       s.z[j] = 0.0;
-      queue.push(PendingImpact{s0 + *hit, s.id[j], j, count + 1, F});
+      queue.push(PendingImpact{s0 + *hit, s.id[j], j, count + 1, F, born_this_step});
     } else {
       s.z[j] = p[2];
       s.state[j] = p[2] < delta ? ClusterState::boundary_layer : ClusterState::airborne;
@@ -221,7 +229,10 @@ struct DustCloud::Impl {
   }
 
   // One impact (SPEC 5): crater, rebound, ejecta, in the paper's particle mode or in cluster
-  // mode; the grains that leave the ground fly on to the step's end.
+  // mode; the grains that leave the ground fly on to the step's end. A cluster born in this
+  // step that impacts again in it rebounds or comes to rest but ejects nothing until the next
+  // step (a numerical bound: without it one impact in a long step with a downdraft can start
+  // a cascade of ever shorter hops that never reaches the step's end).
   void process_impact(const PendingImpact& hit, double dt,
                       std::priority_queue<PendingImpact, std::vector<PendingImpact>,
                                           std::greater<PendingImpact>>& queue) {
@@ -242,10 +253,11 @@ struct DustCloud::Impl {
     const double speed = std::sqrt(v0[0] * v0[0] + v0[1] * v0[1] + v0[2] * v0[2]);
     const double crater =  // Eq. 18
         dust::crater_volume(speed, dust::impact_angle(v0), d, rho_p, b.plastic_pressure_pa);
-    const double nb = dust::ejected_grains(crater, d);  // Eq. 19
+    const double w = s.weight[j];
+    const bool may_eject = w > 0.0 && !hit.born_this_step;
+    const double nb = may_eject ? dust::ejected_grains(crater, d) : 0.0;  // Eq. 19
     emit(EventKind::impact, time, j, 0, nb, crater);
     const Vec3 vr = dust::rebound_velocity(v0, b.friction, b.restitution);  // Eq. 20
-    const double w = s.weight[j];
     const int cls = s.size_class[j];
     const double px = s.x[j], py = s.y[j];
     // A grain leaves the ground only if it can rise one diameter, v_z^2 > 2 g d (dustwake's
@@ -253,110 +265,147 @@ struct DustCloud::Impl {
     // Renno 2009): without it a grain would bounce ever lower and more often (a Zeno sequence),
     // each shallow micro-impact ejecting grains by Eq. 18.
     const double lift_off_vz = std::sqrt(2.0 * c.air.gravity_mps2 * d);
-    if (hit.count >= b.max_impacts_per_step || !(vr[2] > lift_off_vz)) {
+    if (hit.count >= b.max_impacts_per_step) {
       put_to_rest(j, time);
       return;
     }
-    std::vector<Vec3> ejecta;    // velocities of the ejecta clusters to spawn
-    double ejecta_weight = 0.0;  // grains of each
-    Vec3 rebound{};
-    if (!(w > 0.0)) {
-      rebound = vr;  // a tracer: it rebounds and ejects nothing (it stands for no grain)
+    // What leaves the ground: velocities and weights. With `first_is_rebound` the first is
+    // the impacting cluster's own (its slot and id go on); otherwise that cluster comes to rest.
+    std::vector<Vec3> born_v;
+    std::vector<double> born_w;
+    bool first_is_rebound = true;
+    if (!(nb > 0.0)) {
+      // No crater (or a tracer, or ejecta in their birth step): Eq. 20 alone.
+      if (vr[2] > lift_off_vz) {
+        born_v.push_back(vr);
+        born_w.push_back(w);
+      }
     } else if (b.mode == BombardmentMode::particle) {
       // The paper's model: an integer N by unbiased stochastic rounding, the N + 1 grains
-      // (the rebound one first) drawn from the normal of Eqs. 26 and 30 by Box-Muller.
-      long n = dust::stochastic_round(nb, uniform());
-      const long available = reservoir.cell_at(px, py) < 0
-                                 ? 0
-                                 : long(std::floor(reservoir.available_kg(reservoir.cell_at(px, py), cls) /
-                                                   (w * grain_kg)));
-      if (!ds.bed || ds.bed->weights != BedWeights::mass) n = std::min(n, available);
+      // (the rebound one first) drawn from the normal of Eqs. 26 and 30 by Box-Muller; an
+      // ejectum too slow to leave stays in the bed (nothing is taken from it).
+      const long n = dust::stochastic_round(nb, uniform());
       const dust::EjectaMoments m = dust::ejecta_moments(vr, double(n));
       const Vec3 sd = {std::sqrt(m.variance[0]), std::sqrt(m.variance[1]), std::sqrt(m.variance[2])};
-      auto draw = [&] {
+      for (long k = 0; k <= n; ++k) {
         Vec3 v;
         for (std::size_t i = 0; i < 3; ++i) v[i] = m.mean[i] + sd[i] * standard_normal();
-        return v;
-      };
-      rebound = draw();
-      ejecta_weight = w;
-      for (long k = 0; k < n; ++k) {
-        const Vec3 v = draw();
-        if (!(v[2] > lift_off_vz)) {
-          ++counters.returned_to_bed;  // never leaves the bed: nothing is taken from it
+        const bool up = v[2] > lift_off_vz;
+        if (k == 0) first_is_rebound = up;
+        if (!up) {
+          if (k > 0) ++counters.returned_to_bed;
           continue;
         }
-        const double taken = take_from_bed(px, py, cls, w * grain_kg);
-        if (taken < w * grain_kg) {  // the cell is exhausted (mass bed): give back the part
-          give_to_bed(px, py, cls, taken);
-          break;
-        }
-        ejecta.push_back(v);
-      }
-    } else {
-      // Cluster mode: fractional N_B as far as the cell's erodible mass allows; the rebound
-      // cluster (weight w) at the mean and K ejecta clusters sharing the w N_B grains with the
-      // mean and, together with it, the covariance of Eqs. 26 and 30 exactly.
-      const double taken = take_from_bed(px, py, cls, w * nb * grain_kg);
-      const double n = taken / (w * grain_kg);
-      const dust::EjectaMoments m = dust::ejecta_moments(vr, n);
-      rebound = m.mean;
-      if (n > 0.0) {
-        // The ejecta alone have variance V_Ri^2 / (N_B + 1): with the rebound grain at the
-        // mean the N_B + 1 grains have sigma_ii^2 = V_Ri^2 N_B / (N_B + 1)^2.
-        Vec3 var;
-        for (std::size_t i = 0; i < 3; ++i) var[i] = vr[i] * vr[i] / (n + 1.0);
-        if (b.spawning == EjectaSpawning::sigma_points) {
-          for (const Vec3& v : dust::tetrahedral_sigma_points(m.mean, var)) ejecta.push_back(v);
-        } else {
-          ejecta = sampled_with_exact_moments(b.ejecta_clusters, m.mean, var);
-        }
-        ejecta_weight = w * n / double(ejecta.size());
-        std::vector<Vec3> up;
-        for (const Vec3& v : ejecta) {
-          if (v[2] > lift_off_vz) {
-            up.push_back(v);
-          } else {
-            ++counters.returned_to_bed;
-            give_to_bed(px, py, cls, ejecta_weight * grain_kg);
+        if (k > 0) {
+          const double taken = take_from_bed(px, py, cls, w * grain_kg);
+          if (taken < w * grain_kg) {  // the cell is exhausted: give back the part
+            give_to_bed(px, py, cls, taken);
+            break;
           }
         }
-        ejecta.swap(up);
+        born_v.push_back(v);
+        born_w.push_back(w);
       }
-    }
-    // The rebounding cluster keeps its slot and id.
-    if (!(rebound[2] > lift_off_vz)) {
-      put_to_rest(j, time);
     } else {
-      s.vx[j] = rebound[0];
-      s.vy[j] = rebound[1];
-      s.vz[j] = rebound[2];
+      // The w (N_B + 1) grains replace the impacting w: what stays down goes to the bed.
+      double returned = 0.0;
+      spawn_cluster_mode(b, vr, nb, w, grain_kg, px, py, cls, lift_off_vz, born_v, born_w, returned);
+      if (born_v.empty()) returned -= w;  // the impacting cluster itself comes to rest below
+      give_to_bed(px, py, cls, std::max(0.0, returned) * grain_kg);
+    }
+
+    if (born_v.empty() || !first_is_rebound) put_to_rest(j, time);
+    if (born_v.empty()) return;
+    std::size_t first_new = 0;
+    if (first_is_rebound) {
+      s.vx[j] = born_v[0][0];
+      s.vy[j] = born_v[0][1];
+      s.vz[j] = born_v[0][2];
+      s.weight[j] = born_w[0];
       if (s.origin[j] != ClusterOrigin::placed || w > 0.0) s.origin[j] = ClusterOrigin::rebound;
       ++counters.rebounds;
       emit(EventKind::rebound, time, j);
-      fly_rest_of_step(j, hit.s, dt, hit.flow, hit.count, queue);
+      fly_rest_of_step(j, hit.s, dt, hit.flow, hit.count, hit.born_this_step, queue);
+      first_new = 1;
     }
     const std::uint64_t parent = s.id[j];
-    for (const Vec3& v : ejecta) {
-      const std::size_t k = s.add(px, py, 0.0, d, rho_p, ejecta_weight,
-                                  ClusterState::boundary_layer, ClusterOrigin::ejected, time, cls);
-      s.vx[k] = v[0];
-      s.vy[k] = v[1];
-      s.vz[k] = v[2];
+    for (std::size_t k = first_new; k < born_v.size(); ++k) {
+      const std::size_t q = s.add(px, py, 0.0, d, rho_p, born_w[k], ClusterState::boundary_layer,
+                                  ClusterOrigin::ejected, time, cls);
+      s.vx[q] = born_v[k][0];
+      s.vy[q] = born_v[k][1];
+      s.vz[q] = born_v[k][2];
       ++counters.ejections;
-      emit(EventKind::ejection, time, k, parent);
-      fly_rest_of_step(k, hit.s, dt, hit.flow, 0, queue);
+      emit(EventKind::ejection, time, q, parent);
+      fly_rest_of_step(q, hit.s, dt, hit.flow, hit.count, true, queue);
     }
   }
 
-  // K velocities drawn from the normal of mean mu and variances var, then shifted and scaled
-  // per axis so that their mean and (population) variance are mu and var exactly: the
-  // momentum and energy of Eqs. 25 and 27 hold for each impact, not only on average.
-  std::vector<Vec3> sampled_with_exact_moments(int K, const Vec3& mu, const Vec3& var) {
+  // Cluster mode: the expectation of the paper's particle model, carried by a few weighted
+  // clusters. N_B = n0 + f (as far as the cell's erodible mass allows) is the mixture of the
+  // integer outcomes n0 (probability 1 - f) and n0 + 1 (probability f); outcome N has N + 1
+  // grains of weight w with mean V_R / (N + 1) and variances V_Ri^2 N / (N + 1)^2 (Eqs. 26,
+  // 30). Of each outcome only the grains that leave the ground are spawned: the vertical normal
+  // truncated at the lift-off speed, whose share p_up, mean and variance are closed forms
+  // (Johnson, Kotz & Balakrishnan, ch. 13); the rest goes back into the bed. The spawned
+  // clusters (sigma points, or K draws) reproduce that share, mean and covariance.
+  void spawn_cluster_mode(const BombardmentSettings& b, const Vec3& vr, double nb, double w,
+                          double grain_kg, double px, double py, int cls, double lift_off_vz,
+                          std::vector<Vec3>& born_v, std::vector<double>& born_w,
+                          double& returned) {
+    const double taken = take_from_bed(px, py, cls, w * nb * grain_kg);
+    const double n = taken / (w * grain_kg);
+    const double n0 = std::floor(n), f = n - n0;
+    returned = 0.0;  // grains that stay down
+    for (int branch = 0; branch < 2; ++branch) {
+      const double N = n0 + branch, p = branch == 0 ? 1.0 - f : f;
+      if (!(p > 0.0)) continue;
+      const double grains = w * (N + 1.0) * p;
+      const dust::EjectaMoments m = dust::ejecta_moments(vr, N);
+      const double sz = std::sqrt(m.variance[2]);
+      if (!(sz > 0.0)) {  // N = 0: the grain rebounds with V_R
+        if (m.mean[2] > lift_off_vz) {
+          born_v.push_back(m.mean);
+          born_w.push_back(grains);
+        } else {
+          returned += grains;
+        }
+        continue;
+      }
+      const dust::TruncatedNormal up = dust::truncated_above(m.mean[2], sz, lift_off_vz);
+      returned += grains * (1.0 - up.share);
+      if (!(up.share > 0.0)) continue;
+      const Vec3 mean{m.mean[0], m.mean[1], up.mean};
+      const Vec3 var{m.variance[0], m.variance[1], up.variance};
+      std::vector<Vec3> spawned;
+      if (b.spawning == EjectaSpawning::sigma_points) {
+        for (const Vec3& v : dust::tetrahedral_sigma_points(mean, var)) spawned.push_back(v);
+      } else {
+        spawned = sampled_with_exact_moments(b.ejecta_clusters, mean, var, m.mean[2], sz, lift_off_vz);
+      }
+      for (const Vec3& v : spawned) {
+        born_v.push_back(v);
+        born_w.push_back(grains * up.share / double(spawned.size()));
+      }
+    }
+    if (returned > 0.0) ++counters.returned_to_bed;
+  }
+
+  // K draws: x and y from the normal, z from the normal truncated at the lift-off speed (by
+  // inverting its distribution function); x and y are then shifted and scaled so that their
+  // mean and variance are exact, z shifted and scaled too where that keeps every draw above
+  // the lift-off speed.
+  std::vector<Vec3> sampled_with_exact_moments(int K, const Vec3& mu, const Vec3& var,
+                                               double z_mean_untruncated, double z_sd,
+                                               double lift_off_vz) {
     std::vector<Vec3> v;
     v.resize(std::size_t(K));
-    for (auto& x : v)
-      for (std::size_t i = 0; i < 3; ++i) x[i] = standard_normal();
+    const double alpha = (lift_off_vz - z_mean_untruncated) / z_sd;
+    for (auto& x : v) {
+      x[0] = standard_normal();
+      x[1] = standard_normal();
+      x[2] = z_mean_untruncated + z_sd * dust::normal_quantile_above(alpha, uniform());
+    }
     for (std::size_t i = 0; i < 3; ++i) {
       double mean = 0.0, sq = 0.0;
       for (const auto& x : v) mean += x[i];
@@ -364,7 +413,12 @@ struct DustCloud::Impl {
       for (const auto& x : v) sq += (x[i] - mean) * (x[i] - mean);
       const double sd = std::sqrt(sq / double(K));
       const double scale = sd > 0.0 ? std::sqrt(var[i]) / sd : 0.0;
-      for (auto& x : v) x[i] = mu[i] + (x[i] - mean) * scale;
+      if (i == 2) {
+        bool stays_up = true;
+        for (const auto& x : v) stays_up = stays_up && mu[i] + (x[i] - mean) * scale > lift_off_vz;
+        if (!stays_up) continue;
+      }
+      for (auto& x : v) x[i] = i == 2 || sd > 0.0 ? mu[i] + (x[i] - mean) * scale : mu[i];
     }
     return v;
   }
@@ -599,7 +653,7 @@ void DustCloud::step(double dt, const AirVelocity& air) {
       if (closest < 0.0 || r < closest) closest = r;
       m.emit(EventKind::entrainment, m.t, i);
     }
-    if (outcome[i] & impacted) queue.push(PendingImpact{m.impact_s[i], s.id[i], i, 0, m.impact_flow[i]});
+    if (outcome[i] & impacted) queue.push(PendingImpact{m.impact_s[i], s.id[i], i, 0, m.impact_flow[i], false});
   }
   while (!queue.empty()) {
     const PendingImpact hit = queue.top();
@@ -624,8 +678,8 @@ void DustCloud::step(double dt, const AirVelocity& air) {
 
   // Merging to the budget (SPEC 6), one event per call that merged anything: other_id is the
   // number of groups merged, weight the clusters removed.
-  if (ds.merge) {
-    const dust::MergeStatistics ms = dust::merge_clusters(s, *ds.merge, m.t, m.merging_rng);
+  if (m.merge) {
+    const dust::MergeStatistics ms = dust::merge_clusters(s, *m.merge, m.t, m.merging_rng);
     if (ms.groups > 0) {
       m.counters.merges += ms.groups;
       m.counters.merged_away += ms.clusters_before - ms.clusters_after;

@@ -106,8 +106,9 @@ def test_run_plot(binary, work):
     check(rc == 0, "dustwake run --plot exited %d" % rc)
     for name in ("summary.json", "wake.vtp", "case.toml", "pilot_view_t0.301.csv"):
         check(os.path.isfile(os.path.join(out, name)), "the run wrote no " + name)
-    check("skipped dust_population.png: no dust_population.csv" in text,
-          "the absent dust_population.csv is not reported as skipped")
+    # Every dust run writes dust_population.csv (Fig. 27), so its figure is made.
+    check(os.path.isfile(os.path.join(out, "figures", "dust_population.png")),
+          "a dust run's dust_population.csv gave no dust_population.png")
     for name in EXPECTED:
         check(os.path.isfile(os.path.join(out, "figures", name)), "--plot wrote no " + name)
 
