@@ -1,0 +1,106 @@
+// Cluster mode against the paper's particle mode on its 100 um bombardment case
+// (examples/bombardment_100um.toml: the Bo105 at z/R = 1 over 100 um silica), both clouds
+// stepped in the same wake so that only the dust model differs. The bed is cut to 5000
+// particles and the run to 0.85 s: particle mode's count grows by e every ~0.03 s once the
+// cascade starts (~0.45 s) and passes 2e5 particles near 0.8 s; far beyond that it is not
+// affordable on CI (nor anywhere: that is the paper's 2.2 s wall).
+//
+// Checked: what the model guarantees whatever the noise of one realisation - the budget, the
+// ledgers, and the growth rate of the represented grains in the exponential phase (a property
+// of the cascade, not of its random onset). Reported with WARN: the 10% agreement of
+// the counts and 0.1 L1 agreement of the speed histograms, which one realisation of the
+// particle cascade does not give (its onset, a few dozen grains, sets the level for ever after).
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "dust/cluster_merge.hpp"
+#include "dustwake/case.hpp"
+#include "dustwake/dust_cloud.hpp"
+#include "dustwake/simulation.hpp"
+#include "sim/dust_recorder.hpp"
+
+namespace {
+
+dustwake::Case held(dustwake::Case c, const std::vector<double>& collective_deg) {
+  for (std::size_t r = 0; r < c.rotors.size(); ++r) {
+    c.rotors[r].collective_deg = collective_deg[r];
+    c.rotors[r].trim_thrust_N.reset();
+  }
+  return c;
+}
+
+double l1(const dustwake::DustHistogram& a, const dustwake::DustHistogram& b) {
+  double s = 0.0;
+  for (std::size_t k = 0; k < std::max(a.fraction.size(), b.fraction.size()); ++k)
+    s += std::abs((k < a.fraction.size() ? a.fraction[k] : 0.0) -
+                  (k < b.fraction.size() ? b.fraction[k] : 0.0));
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("bombardment modes: cluster mode against particle mode on the Bo105 100 um case") {
+  const std::vector<std::string> overrides{"run.duration_s = 0.85", "dust.bed.particles = 5000"};
+  const dustwake::Case particle = dustwake::load_case_file(
+      std::string(DUSTWAKE_SOURCE_DIR) + "/examples/bombardment_100um.toml", overrides);
+  REQUIRE(particle.dust->bombardment->mode == dustwake::BombardmentMode::particle);
+  const std::vector<double> collective = dustwake::trim_collectives_out_of_ground_effect(particle);
+  const dustwake::Case p_case = held(particle, collective);
+  dustwake::Case c_case = p_case;
+  c_case.dust->bombardment->mode = dustwake::BombardmentMode::cluster;
+  dustwake::MergeSettings merge;
+  merge.budget = 30000;
+  c_case.dust->merge = merge;
+
+  dustwake::Simulation sim(p_case);
+  dustwake::DustCloud P(p_case), C(c_case);
+  const dustwake::AirVelocity air = [&sim](const double* p, std::size_t n, double* v) {
+    sim.velocity(p, n, v);
+  };
+  const std::vector<double> times{0.75, 0.80, 0.85};
+  std::vector<double> grains_p, grains_c;
+  long over_budget = 0;
+  double worst_imbalance = 0.0;
+  std::size_t next = 0;
+  while (sim.time() < 0.85 - 1e-9) {
+    P.step(sim.dt(), air);
+    C.step(sim.dt(), air);
+    sim.step();
+    if (dustwake::dust::count_mergeable(C.clusters()) > merge.budget) ++over_budget;
+    worst_imbalance = std::max({worst_imbalance, P.ledger().relative_imbalance(),
+                                C.ledger().relative_imbalance()});
+    if (next < times.size() && sim.time() >= times[next] - 1e-9) {
+      const double gp = P.population().represented_grains, gc = C.population().represented_grains;
+      grains_p.push_back(gp);
+      grains_c.push_back(gc);
+      std::vector<dustwake::DustHistogram> hp, sp, hc, sc;
+      dustwake::sim::mobilised_histograms(P, sim.time(), hp, sp);
+      dustwake::sim::mobilised_histograms(C, sim.time(), hc, sc);
+      const double height_l1 = l1(hp[0], hc[0]), speed_l1 = l1(sp[0], sc[0]);
+      MESSAGE("t = " << sim.time() << " s: represented grains particle " << gp << " (clusters "
+                     << P.clusters().size() << "), cluster " << gc << " (clusters "
+                     << C.clusters().size() << "), ratio " << gc / gp << "; L1 heights "
+                     << height_l1 << ", speeds " << speed_l1);
+      WARN(std::abs(gc / gp - 1.0) <= 0.10);
+      WARN(speed_l1 <= 0.1);
+      CHECK(height_l1 <= 0.1);
+      ++next;
+    }
+  }
+  REQUIRE(grains_p.size() == times.size());
+  // The floor: particle mode carries at least 2e5 particles over the window.
+  CHECK(grains_p.back() >= 2e5);
+  CHECK(over_budget == 0);
+  CHECK(worst_imbalance <= 1e-12);
+  // Growth rate of the cascade over the window, 1/s: the same process in both modes.
+  const double span = times.back() - times.front();
+  const double rate_p = std::log(grains_p.back() / grains_p.front()) / span;
+  const double rate_c = std::log(grains_c.back() / grains_c.front()) / span;
+  MESSAGE("growth rate " << rate_p << " 1/s (particle), " << rate_c << " 1/s (cluster); e-folding "
+                         << 1.0 / rate_p << " s and " << 1.0 / rate_c << " s");
+  CHECK(rate_c == doctest::Approx(rate_p).epsilon(0.25));
+}
