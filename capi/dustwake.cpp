@@ -281,7 +281,11 @@ bool internal_step(dw_sim& s) {
   const std::pair<dw_event_kind, long> happened[] = {
       {DW_EVENT_ENTRAINMENT, after.entrainments - before.entrainments},
       {DW_EVENT_DEPOSITION, after.depositions - before.depositions},
-      {DW_EVENT_EXIT, after.exits - before.exits}};
+      {DW_EVENT_EXIT, after.exits - before.exits},
+      {DW_EVENT_IMPACT, after.impacts - before.impacts},
+      {DW_EVENT_REBOUND, after.rebounds - before.rebounds},
+      {DW_EVENT_EJECTION, after.ejections - before.ejections},
+      {DW_EVENT_MERGE, after.merges - before.merges}};
   for (const auto& [kind, count] : happened) {
     if (count <= 0 || !(s.event_mask & unsigned(kind))) continue;
     s.in_callback = true;
@@ -572,6 +576,27 @@ dw_status dw_sim_ledger(const dw_sim* sim, double* initial_kg, double* resting_k
     *resting_kg = l.resting_kg;
     *mobilised_kg = l.mobilised_kg;
     *exited_kg = l.exited_kg;
+  });
+}
+
+dw_status dw_sim_event_count(const dw_sim* sim, int kind, int64_t* count) {
+  return guard(sim, "dw_sim_event_count", Access::read, [&] {
+    require_pointer(count, "count");
+    static const std::pair<int, dustwake::EventKind> kinds[] = {
+        {DW_EVENT_ENTRAINMENT, dustwake::EventKind::entrainment},
+        {DW_EVENT_DEPOSITION, dustwake::EventKind::deposition},
+        {DW_EVENT_EXIT, dustwake::EventKind::exit},
+        {DW_EVENT_IMPACT, dustwake::EventKind::impact},
+        {DW_EVENT_REBOUND, dustwake::EventKind::rebound},
+        {DW_EVENT_EJECTION, dustwake::EventKind::ejection},
+        {DW_EVENT_MERGE, dustwake::EventKind::merge}};
+    for (const auto& [bit, k] : kinds)
+      if (kind == bit) {
+        *count = sim->dust ? sim->dust->counters().count(k) : 0;
+        return;
+      }
+    fail(DW_ERR_ARGUMENT, "dw_sim_event_count: kind = " + std::to_string(kind) +
+                              " is not one event kind (1, 2, 4, 8, 16, 32 or 64)");
   });
 }
 

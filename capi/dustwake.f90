@@ -28,7 +28,8 @@ module dustwake
                                DW_CLUSTER_AIRBORNE = 2, DW_CLUSTER_DEPOSITED = 3
   ! dw_event_kind bits
   integer(c_int), parameter :: DW_EVENT_ENTRAINMENT = 1, DW_EVENT_DEPOSITION = 2, &
-                               DW_EVENT_EXIT = 4, DW_EVENT_ALL = 7
+                               DW_EVENT_EXIT = 4, DW_EVENT_IMPACT = 8, DW_EVENT_REBOUND = 16, &
+                               DW_EVENT_EJECTION = 32, DW_EVENT_MERGE = 64, DW_EVENT_ALL = 127
 
   interface
     integer(c_int) function dw_version_number() bind(c, name="dw_version_number")
@@ -186,6 +187,14 @@ module dustwake
       import :: c_int, c_ptr, c_double
       type(c_ptr), value :: sim
       real(c_double), intent(out) :: initial_kg, resting_kg, mobilised_kg, exited_kg
+    end function
+
+    integer(c_int) function dw_sim_event_count(sim, kind, count) &
+        bind(c, name="dw_sim_event_count")
+      import :: c_int, c_ptr, c_int64_t
+      type(c_ptr), value :: sim
+      integer(c_int), value :: kind
+      integer(c_int64_t), intent(out) :: count
     end function
 
     integer(c_int) function dw_sim_event_counts(sim, entrainments, depositions, exits) &

@@ -75,9 +75,13 @@ typedef enum dw_cluster_state {
 typedef enum dw_event_kind {
   DW_EVENT_ENTRAINMENT = 1, /**< clusters lifted off from rest (bed or deposited) */
   DW_EVENT_DEPOSITION = 2,  /**< clusters whose path reached the ground and stopped there */
-  DW_EVENT_EXIT = 4         /**< clusters that left the dust domain (their mass is "exited") */
+  DW_EVENT_EXIT = 4,        /**< clusters that left the dust domain (their mass is "exited") */
+  DW_EVENT_IMPACT = 8,      /**< paths that reached the ground (with [dust.bombardment]: craters) */
+  DW_EVENT_REBOUND = 16,    /**< impacting clusters that left the ground again (Eq. 20) */
+  DW_EVENT_EJECTION = 32,   /**< clusters of ejecta spawned at impacts (Eqs. 18-30) */
+  DW_EVENT_MERGE = 64       /**< groups of clusters merged into two (SPEC 6) */
 } dw_event_kind;
-#define DW_EVENT_ALL 7
+#define DW_EVENT_ALL 127
 
 /** The opaque simulation handle. */
 typedef struct dw_sim dw_sim;
@@ -85,7 +89,7 @@ typedef struct dw_sim dw_sim;
 /**
  * An event callback. Called after an internal step (see dw_sim_advance_to()) once for each
  * kind in the mask whose count in that step is not zero, in the order entrainment,
- * deposition, exit.
+ * deposition, exit, impact, rebound, ejection, merge.
  * @param kind       one ::dw_event_kind
  * @param count      how many clusters it happened to in that step, > 0
  * @param time_s     the end of that internal step, s (dw_sim_time() during the call)
@@ -282,6 +286,11 @@ DW_API dw_status dw_sim_export_clusters(const dw_sim* sim, size_t capacity, doub
  */
 DW_API dw_status dw_sim_ledger(const dw_sim* sim, double* initial_kg, double* resting_kg,
                                double* mobilised_kg, double* exited_kg);
+/**
+ * How often one kind of event (a single ::dw_event_kind bit) happened since t = 0.
+ * @return DW_ERR_ARGUMENT when `kind` is not one bit of DW_EVENT_ALL.
+ */
+DW_API dw_status dw_sim_event_count(const dw_sim* sim, int kind, int64_t* count);
 /** Events since t = 0: lift-offs from rest, depositions, exits from the domain. */
 DW_API dw_status dw_sim_event_counts(const dw_sim* sim, int64_t* entrainments,
                                      int64_t* depositions, int64_t* exits);

@@ -46,7 +46,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (!check(dw_sim_create_from_file(argv[1], &sim), NULL, "create")) return 1;
-  if (!check(dw_sim_set_event_callback(sim, DW_EVENT_ALL, on_event, &events),
+  if (!check(dw_sim_set_event_callback(sim, DW_EVENT_ENTRAINMENT | DW_EVENT_DEPOSITION | DW_EVENT_EXIT,
+                                       on_event, &events),
              sim, "set_event_callback") ||
       !check(dw_sim_internal_step(sim, &internal_s), sim, "internal_step") ||
       !check(dw_sim_collective(sim, 0, &collective), sim, "collective") ||

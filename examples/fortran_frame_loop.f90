@@ -56,8 +56,9 @@ program fortran_frame_loop
 
   call check(dw_sim_create_from_file_f(path, sim), c_null_ptr, 'create')
   call check(dw_sim_hub_motion(sim, 0_c_size_t, hub, hub_velocity), sim, 'hub_motion')
-  call check(dw_sim_set_event_callback(sim, DW_EVENT_ALL, c_funloc(count_events), &
-                                       c_loc(events)), sim, 'set_event_callback')
+  call check(dw_sim_set_event_callback(sim, &
+                                       ior(ior(DW_EVENT_ENTRAINMENT, DW_EVENT_DEPOSITION), DW_EVENT_EXIT), &
+                                       c_funloc(count_events), c_loc(events)), sim, 'set_event_callback')
   write (*, '(a, a, a, f8.4, a)') 'dustwake ', dw_version_string_f(), ', hub at z = ', hub(3), ' m'
   write (*, '(a6, a9, a12, a10, a12, a10, a10)') 'frame', 't_s', 'thrust_N', 'CT', 'w_mid_mps', &
                                                 'clusters', 'events'

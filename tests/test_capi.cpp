@@ -319,7 +319,7 @@ TEST_CASE("capi: bad arguments return an error with a message and change nothing
   CHECK(dw_sim_dust_concentration(s, 1.0, 1, under, &d) == DW_ERR_ARGUMENT);
   CHECK(contains(dw_last_error(s), "below the ground"));
   CHECK(dw_sim_dust_concentration(s, 1.0, 1, nullptr, &d) == DW_ERR_NULL);
-  CHECK(dw_sim_set_event_callback(s, 8, nullptr, nullptr) == DW_ERR_ARGUMENT);
+  CHECK(dw_sim_set_event_callback(s, 128, nullptr, nullptr) == DW_ERR_ARGUMENT);
 
   // None of it changed the handle: it steps exactly as one that never saw a bad call.
   CHECK(dw_sim_rotor_count(s, &n) == DW_OK);
@@ -648,7 +648,8 @@ int log_event(int kind, int64_t count, double time_s, void* user_data) {
   if (time_s == log.last_time && kind <= log.last_kind) log.kinds_ordered = false;
   log.last_kind = kind;
   log.last_time = time_s;
-  log.counts[kind == DW_EVENT_ENTRAINMENT ? 0 : kind == DW_EVENT_DEPOSITION ? 1 : 2] += count;
+  if (kind == DW_EVENT_ENTRAINMENT || kind == DW_EVENT_DEPOSITION || kind == DW_EVENT_EXIT)
+    log.counts[kind == DW_EVENT_ENTRAINMENT ? 0 : kind == DW_EVENT_DEPOSITION ? 1 : 2] += count;
   ++log.calls;
   if (log.sim) {
     // Queries are allowed; anything that changes the handle is refused.
@@ -719,4 +720,52 @@ TEST_CASE("capi: event callbacks report each kind's count per step and may stop 
     REQUIRE(dw_sim_set_event_callback(sim, 0, nullptr, nullptr) == DW_OK);
     CHECK(dw_sim_step(sim, 0.01) == DW_OK);
   }
+}
+
+namespace {
+
+struct KindSums {
+  int64_t by_bit[7] = {0, 0, 0, 0, 0, 0, 0};
+};
+
+int sum_kinds(int kind, int64_t count, double, void* user_data) {
+  auto& s = *static_cast<KindSums*>(user_data);
+  for (int b = 0; b < 7; ++b)
+    if (kind == (1 << b)) s.by_bit[b] += count;
+  return 0;
+}
+
+}  // namespace
+
+TEST_CASE("capi: bombardment events reach the callbacks and dw_sim_event_count of each kind") {
+  // A 20 m/s wind over a 100 um bed blowing down a little: grains lift, hop, impact and eject.
+  Handle sim("[air]\nwind_mps = [20.0, 0.0, -1.0]\n"
+             "[dust]\ndiameter_um = 100\ndomain_half_width_m = 50.0\n"
+             "[dust.bed]\nsize_m = 4.0\nparticles = 500\n"
+             "[dust.bombardment]\nmode = \"particle\"\n");
+  KindSums sums;
+  REQUIRE(dw_sim_set_event_callback(sim, DW_EVENT_ALL, sum_kinds, &sums) == DW_OK);
+  for (int f = 0; f < 12; ++f) REQUIRE(dw_sim_step(sim, 1.0 / 60.0) == DW_OK);
+  for (int b = 0; b < 7; ++b) {
+    CAPTURE(b);
+    int64_t n = -1;
+    REQUIRE(dw_sim_event_count(sim, 1 << b, &n) == DW_OK);
+    CHECK(n == sums.by_bit[b]);
+  }
+  int64_t lifted = 0, deposited = 0, exits = 0;
+  REQUIRE(dw_sim_event_counts(sim, &lifted, &deposited, &exits) == DW_OK);
+  CHECK(lifted == sums.by_bit[0]);
+  CHECK(deposited == sums.by_bit[1]);
+  CHECK(exits == sums.by_bit[2]);
+  MESSAGE("impacts " << sums.by_bit[3] << ", rebounds " << sums.by_bit[4] << ", ejections "
+                     << sums.by_bit[5]);
+  CHECK(sums.by_bit[3] > 0);
+  CHECK(sums.by_bit[5] > 0);
+  double initial = 0, resting = 0, mobilised = 0, exited = 0;
+  REQUIRE(dw_sim_ledger(sim, &initial, &resting, &mobilised, &exited) == DW_OK);
+  CHECK(resting + mobilised + exited == doctest::Approx(initial).epsilon(1e-12));
+  int64_t n = 0;
+  CHECK(dw_sim_event_count(sim, 3, &n) == DW_ERR_ARGUMENT);
+  CHECK(contains(dw_last_error(sim), "kind = 3"));
+  CHECK(dw_sim_event_count(sim, DW_EVENT_IMPACT, nullptr) == DW_ERR_NULL);
 }
