@@ -11,6 +11,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -19,6 +20,7 @@
 #include <limits>
 #include <memory>
 #include <new>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -26,6 +28,7 @@
 
 #include "dustwake/case.hpp"
 #include "dustwake/dust_cloud.hpp"
+#include "dustwake/pilot_view.hpp"
 #include "dustwake/simulation.hpp"
 
 namespace {
@@ -640,6 +643,47 @@ dw_status dw_sim_dust_concentration(const dw_sim* sim, double radius_m, size_t n
         }
       }
       concentration_kg_m3[p] = mass / volume_above_ground(radius_m, xyz[3 * p + 2]);
+    }
+  });
+}
+
+dw_status dw_sim_line_of_sight(const dw_sim* sim, const double* eye_m, size_t n,
+                               const double* directions, double range_m, double* optical_depth,
+                               double* transmittance) {
+  return guard(sim, "dw_sim_line_of_sight", Access::read, [&] {
+    require_pointer(eye_m, "eye_m");
+    static const char* const eye_names[3] = {"eye_m[0]", "eye_m[1]", "eye_m[2]"};
+    for (int k = 0; k < 3; ++k) require_finite(eye_m[k], eye_names[k]);
+    if (eye_m[2] < 0.0)
+      fail(DW_ERR_ARGUMENT, "eye_m[2] = " + number(eye_m[2]) + " m: the eye must not be below the ground");
+    require_finite(range_m, "range_m");
+    if (!(range_m > 0.0) || range_m > 1e5)
+      fail(DW_ERR_ARGUMENT, "range_m = " + number(range_m) + " is out of range (0, 1e5] m");
+    if (n > std::numeric_limits<std::size_t>::max() / (3 * sizeof(double)))
+      fail(DW_ERR_ARGUMENT, "n = " + std::to_string(n) + " directions is too many to address");
+    if (n > 0) require_pointer(directions, "directions");
+    for (std::size_t p = 0; p < n; ++p) {
+      const double* d = directions + 3 * p;
+      for (int k = 0; k < 3; ++k)
+        if (!std::isfinite(d[k]))
+          fail(DW_ERR_ARGUMENT, "directions[" + std::to_string(3 * p + std::size_t(k)) + "] = " +
+                                    number(d[k]) + " is not finite");
+      if (d[0] == 0.0 && d[1] == 0.0 && d[2] == 0.0)
+        fail(DW_ERR_ARGUMENT, "direction " + std::to_string(p) + " is zero");
+    }
+    const dustwake::VisibilitySettings& v = sim->held.visibility;
+    std::optional<dustwake::ExtinctionGrid> grid;
+    if (sim->dust) grid.emplace(sim->dust->clusters(), v.cell_m, v.extinction_efficiency);
+    const std::array<double, 3> eye{eye_m[0], eye_m[1], eye_m[2]};
+    for (std::size_t p = 0; p < n; ++p) {
+      const double* d = directions + 3 * p;
+      const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      const std::array<double, 3> u{d[0] / len, d[1] / len, d[2] / len};
+      double s_max = range_m;  // SPEC 0: the ground z = 0 ends a ray going down
+      if (u[2] < 0.0) s_max = std::min(s_max, eye[2] / -u[2]);
+      const double tau = grid && !grid->empty() ? grid->optical_depth(eye, u, s_max) : 0.0;
+      if (optical_depth) optical_depth[p] = tau;
+      if (transmittance) transmittance[p] = std::exp(-tau);
     }
   });
 }

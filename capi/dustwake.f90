@@ -189,6 +189,18 @@ module dustwake
       real(c_double), intent(out) :: initial_kg, resting_kg, mobilised_kg, exited_kg
     end function
 
+    integer(c_int) function dw_sim_line_of_sight(sim, eye_m, n, directions, range_m, &
+                                                 optical_depth, transmittance) &
+        bind(c, name="dw_sim_line_of_sight")
+      import :: c_int, c_ptr, c_size_t, c_double
+      type(c_ptr), value :: sim
+      real(c_double), intent(in) :: eye_m(3)
+      integer(c_size_t), value :: n
+      real(c_double), intent(in) :: directions(3, *)
+      real(c_double), value :: range_m
+      real(c_double), intent(out) :: optical_depth(*), transmittance(*)
+    end function
+
     integer(c_int) function dw_sim_event_count(sim, kind, count) &
         bind(c, name="dw_sim_event_count")
       import :: c_int, c_ptr, c_int64_t

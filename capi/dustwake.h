@@ -307,6 +307,22 @@ DW_API dw_status dw_sim_event_counts(const dw_sim* sim, int64_t* entrainments,
  */
 DW_API dw_status dw_sim_dust_concentration(const dw_sim* sim, double radius_m, size_t n,
                                            const double* xyz, double* concentration_kg_m3);
+/**
+ * Line of sight through the dust (SPEC 6a): for n directions from the eye point, the optical
+ * depth tau = integral of sigma ds and the transmittance T = exp(-tau) (Beer-Lambert), with
+ * sigma = sum of w Q_ext pi d^2 / 4 per unit volume of the mobilised clusters binned on cubic
+ * cells of edge visibility.cell_m (Q_ext = visibility.extinction_efficiency). A ray ends at
+ * `range_m` or where it reaches the ground, whichever is first. Without dust tau = 0, T = 1.
+ * @param eye_m       3 doubles, m, z >= 0
+ * @param n           directions; 0 is allowed
+ * @param directions  3 n doubles, each direction not zero (it need not be of unit length)
+ * @param range_m     the longest ray, (0, 1e5] m
+ * @param[out] optical_depth  n doubles (may be NULL)
+ * @param[out] transmittance  n doubles (may be NULL)
+ */
+DW_API dw_status dw_sim_line_of_sight(const dw_sim* sim, const double* eye_m, size_t n,
+                                      const double* directions, double range_m,
+                                      double* optical_depth, double* transmittance);
 /**@}*/
 
 /* ---------------------------------------------------------------------------------------- */

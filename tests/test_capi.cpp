@@ -12,6 +12,7 @@
 #include <fstream>
 #include <limits>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -768,4 +769,46 @@ TEST_CASE("capi: bombardment events reach the callbacks and dw_sim_event_count o
   CHECK(dw_sim_event_count(sim, 3, &n) == DW_ERR_ARGUMENT);
   CHECK(contains(dw_last_error(sim), "kind = 3"));
   CHECK(dw_sim_event_count(sim, DW_EVENT_IMPACT, nullptr) == DW_ERR_NULL);
+}
+
+TEST_CASE("capi: line of sight gives Beer-Lambert through a box of clusters and ends at the ground") {
+  // 4 x 4 x 4 airborne clusters at the centres of the 0.5 m cells of the box x, y in [0, 2],
+  // z in [1, 3]: sigma = w Q_ext pi d^2 / 4 / h^3 in the box (SPEC 6a), zero outside.
+  const double w = 1e6, d = 100e-6, h = 0.5, q = 2.0;
+  std::ostringstream toml;
+  toml << "[dust]\ndiameter_um = 100\n";
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 4; ++k)
+        toml << "[[dust.cluster]]\nposition_m = [" << 0.25 + h * i << ", " << 0.25 + h * j << ", "
+             << 1.25 + h * k << "]\nweight = " << w << "\n";
+  Handle sim(toml.str());
+  const double sigma = w * q * kPi * d * d / 4.0 / (h * h * h);
+  const double eye_side[3] = {-5.0, 1.1, 2.1}, eye_above[3] = {1.1, 1.1, 5.0};
+  const double along_x[3] = {1.0, 0.0, 0.0}, down[3] = {0.0, 0.0, -2.0}, up[3] = {0.0, 0.0, 1.0};
+  double tau = -1, T = -1;
+  REQUIRE(dw_sim_line_of_sight(sim, eye_side, 1, along_x, 100.0, &tau, &T) == DW_OK);
+  CHECK(tau == doctest::Approx(2.0 * sigma).epsilon(1e-12));  // 2 m through the box
+  CHECK(T == doctest::Approx(std::exp(-2.0 * sigma)).epsilon(1e-12));
+  REQUIRE(dw_sim_line_of_sight(sim, eye_above, 1, down, 100.0, &tau, &T) == DW_OK);
+  CHECK(tau == doctest::Approx(2.0 * sigma).epsilon(1e-12));  // down through it to the ground
+  REQUIRE(dw_sim_line_of_sight(sim, eye_above, 1, down, 2.5, &tau, nullptr) == DW_OK);
+  CHECK(tau == doctest::Approx(0.5 * sigma).epsilon(1e-12));  // ends at z = 2.5
+  REQUIRE(dw_sim_line_of_sight(sim, eye_above, 1, up, 100.0, nullptr, &T) == DW_OK);
+  CHECK(T == 1.0);
+  MESSAGE("sigma " << sigma << " 1/m; T through 2 m " << std::exp(-2.0 * sigma));
+
+  Handle clear(rotor_case());  // no dust: every ray is clear
+  REQUIRE(dw_sim_line_of_sight(clear, eye_side, 1, along_x, 100.0, &tau, &T) == DW_OK);
+  CHECK(tau == 0.0);
+  CHECK(T == 1.0);
+
+  const double zero[3] = {0, 0, 0}, below[3] = {0, 0, -1};
+  CHECK(dw_sim_line_of_sight(sim, eye_side, 1, zero, 100.0, &tau, &T) == DW_ERR_ARGUMENT);
+  CHECK(contains(dw_last_error(sim), "direction 0 is zero"));
+  CHECK(dw_sim_line_of_sight(sim, below, 1, along_x, 100.0, &tau, &T) == DW_ERR_ARGUMENT);
+  CHECK(dw_sim_line_of_sight(sim, eye_side, 1, along_x, 0.0, &tau, &T) == DW_ERR_ARGUMENT);
+  CHECK(contains(dw_last_error(sim), "range_m"));
+  CHECK(dw_sim_line_of_sight(sim, nullptr, 1, along_x, 10.0, &tau, &T) == DW_ERR_NULL);
+  CHECK(dw_sim_line_of_sight(sim, eye_side, 0, nullptr, 10.0, nullptr, nullptr) == DW_OK);
 }
