@@ -912,8 +912,14 @@ def spec_statements(run):
         rows.extend(Judge(run).statements())
 
     B = "Bombardment, 100 um, 2.2 s (section 5.3)"
-    population = read_csv(run.file("dust_population.csv")) if run.has("dust_population.csv") \
-        else None
+    # The bombardment statements judge only a run with bombardment: one that rebounded or
+    # ejected anything (summary.json events), or whose case has [dust.bombardment].
+    events = run.summary.get("events") or {}
+    case_text = open(run.file("case.toml")).read() if run.has("case.toml") else ""
+    bombarded = (events.get("rebound", 0) or 0) + (events.get("ejection", 0) or 0) > 0 or \
+        "[dust.bombardment]" in case_text
+    population = read_csv(run.file("dust_population.csv")) \
+        if run.has("dust_population.csv") and bombarded else None
     classes = run.dust().get("classes") or []
     c100 = next((c for c in classes if abs(c["diameter_um"] - 100) < 1e-4), None)
     what = "Direct entrainment from about 0.38 s (pass within 0.1 s)"
@@ -954,9 +960,13 @@ def spec_statements(run):
                 if finite(vmax) else na(B, what, "34 m/s"))
     rows.append(na(B, "Cloud shape unchanged by bombardment; concentration near the ground higher",
                    "unchanged; higher", "needs runs with and without bombardment"))
+    if not bombarded:  # the direct-entrainment rows above judge such a run; these need one
+        rows.extend(na(B, r[1], r[2], "needs a run with [dust.bombardment]")
+                    for r in [r for r in rows if r[0] == B])
+        rows[:] = [r for r in rows if r[0] != B or r[4] == "n/a" and r[3].startswith("needs a run")]
     c1 = next((c for c in classes if abs(c["diameter_um"] - 1) < 1e-6), None)
     what = "No mobilisation at 1 um (with bombardment)"
-    if c1 and population:
+    if c1 and population and bombarded:
         f = c1.get("ever_mobilised_fraction", float("nan"))
         rows.append((B, what, "0", pct(f), verdict(f == 0)))
     else:
