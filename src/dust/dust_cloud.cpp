@@ -59,7 +59,6 @@ struct DustCloud::Impl {
   boost::random::mt19937_64 merging_rng;
   boost::random::normal_distribution<double> normal{0.0, 1.0};
   dust::GroundReservoir reservoir;
-  dust::MergeStatistics last_merge;
   // [dust.merge], or its defaults in cluster mode: each impact there spawns several clusters,
   // so their number multiplies every hop and only merging holds it.
   std::optional<MergeSettings> merge;
@@ -418,7 +417,7 @@ struct DustCloud::Impl {
         for (const auto& x : v) stays_up = stays_up && mu[i] + (x[i] - mean) * scale > lift_off_vz;
         if (!stays_up) continue;
       }
-      for (auto& x : v) x[i] = i == 2 || sd > 0.0 ? mu[i] + (x[i] - mean) * scale : mu[i];
+      for (auto& x : v) x[i] = mu[i] + (x[i] - mean) * scale;
     }
     return v;
   }
@@ -683,7 +682,6 @@ void DustCloud::step(double dt, const AirVelocity& air) {
     if (ms.groups > 0) {
       m.counters.merges += ms.groups;
       m.counters.merged_away += ms.clusters_before - ms.clusters_after;
-      m.last_merge = ms;
       if (m.wanted & event_bit(EventKind::merge)) {
         DustEvent e;
         e.kind = EventKind::merge;
