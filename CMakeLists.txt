@@ -90,10 +90,11 @@ target_include_directories(dustwake_c
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/capi>
          $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated/capi>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/generated/include)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/generated/include
+          ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(dustwake_c PRIVATE ${DUSTWAKE_WARNINGS})
 target_link_libraries(dustwake_c
-  PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared tomlplusplus::tomlplusplus
+  PRIVATE Eigen3::Eigen SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared tomlplusplus::tomlplusplus
           OpenMP::OpenMP_CXX)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
   set(DUSTWAKE_C_MAP ${CMAKE_CURRENT_SOURCE_DIR}/capi/dustwake_c.map)

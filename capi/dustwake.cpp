@@ -3,9 +3,9 @@
 // Every extern "C" function is one call through guard(): it checks the handle, runs the body
 // and turns anything thrown into a status and a message (per handle, or per thread when there
 // is no handle), so no exception reaches the host. Bodies validate every argument before they
-// change anything: a failed call leaves the handle as it was. The one exception is a step
-// that throws inside the engine: the wake is then half-stepped, so the handle is marked
-// failed and refuses all further work.
+// change anything: a failed call leaves the handle as it was. A step that throws inside the
+// engine is undone from the state saved at the start of the call (DW_DISCARD); only if that
+// too fails is the handle marked failed, refusing all further work.
 #include "dustwake.h"
 
 #include <omp.h>
@@ -30,6 +30,9 @@
 #include "dustwake/dust_cloud.hpp"
 #include "dustwake/pilot_view.hpp"
 #include "dustwake/simulation.hpp"
+#include "dustwake/state.hpp"
+#include "io/atomic_file.hpp"
+#include "io/state_archive.hpp"
 
 namespace {
 
@@ -101,6 +104,8 @@ thread_local std::string thread_error;  // dw_last_error(NULL)
 }  // namespace
 
 struct dw_sim {
+  std::string case_text;             // what the handle was created from (for checkpoints)
+  std::string case_name;             // its file name, or "<string>", for messages
   Case held;                         // the case with every collective held after the trim
   std::unique_ptr<Simulation> sim;
   std::unique_ptr<DustCloud> dust;   // null without [dust]
@@ -166,14 +171,23 @@ std::size_t checked_rotor(const dw_sim& s, std::size_t rotor) {
 }
 
 // Trim out of ground effect, then hold: the sequence of dustwake run (src/sim/case_runner.cpp).
-std::unique_ptr<dw_sim> make_sim(const Case& c) {
+// A handle restored from a checkpoint gets the collectives it held instead of a new trim.
+std::unique_ptr<dw_sim> make_sim(std::string text, std::string name,
+                                 const std::vector<double>* held_collectives = nullptr) {
+  const Case c = dustwake::parse_case(text, {}, name);
   const ThreadScope threads(c.run.threads);
   auto s = std::make_unique<dw_sim>();
+  s->case_text = std::move(text);
+  s->case_name = std::move(name);
   s->held = c;
   bool trims = false;
   for (const auto& r : c.rotors) trims = trims || r.trim_thrust_N.has_value();
   if (trims) {
-    const std::vector<double> collective = dustwake::trim_collectives_out_of_ground_effect(c);
+    if (held_collectives && held_collectives->size() != c.rotors.size())
+      throw dustwake::StateError("the checkpoint holds " + std::to_string(held_collectives->size()) +
+                                 " collectives for a case of " + std::to_string(c.rotors.size()) + " rotors");
+    const std::vector<double> collective =
+        held_collectives ? *held_collectives : dustwake::trim_collectives_out_of_ground_effect(c);
     for (std::size_t r = 0; r < s->held.rotors.size(); ++r) {
       s->held.rotors[r].collective_deg = collective[r];
       s->held.rotors[r].trim_thrust_N.reset();
@@ -256,29 +270,103 @@ void check_hubs_above_ground(const dw_sim& s, long steps) {
     }
 }
 
+// The handle's state (dustwake.h, State): a header that says which build and case it belongs
+// to, the held collectives and the requested time, then the engine's own states.
+constexpr std::uint32_t kStateFormat = 1;
+constexpr std::uint32_t kByteOrderMark = 0x01020304u;
+
+std::uint64_t fingerprint(const std::string& text) {  // FNV-1a, 64 bit
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char ch : text) h = (h ^ ch) * 1099511628211ull;
+  return h;
+}
+
+std::vector<double> held_collectives(const dw_sim& s) {
+  std::vector<double> out;
+  for (const auto& r : s.held.rotors) out.push_back(r.collective_deg.value_or(0.0));
+  return out;
+}
+
+// `how`: StateSave::exact for a state the caller keeps (the handle restarts its wake
+// integrator as a copy loaded from it will), undisturbed for the undo copy of advance_to().
+std::string state_bytes(const dw_sim& s, dustwake::StateSave how = dustwake::StateSave::exact) {
+  dustwake::io::StateWriter w;
+  w.tag("DWH1");
+  w(kStateFormat, kByteOrderMark, std::uint8_t(sizeof(double)), std::uint8_t(sizeof(long)),
+    // Inside a callback the requested time is still the last call's: the state is at least
+    // at the simulated time.
+    fingerprint(s.case_text), held_collectives(s), std::max(s.requested_s, s.sim->time()),
+    s.sim->save_state(how), bool(s.dust));
+  if (s.dust) w(s.dust->save_state());
+  return w.take();
+}
+
+// The header's checks, shared by dw_sim_set_state() and checkpoints; returns the collectives.
+struct StateParts {
+  std::vector<double> collectives;
+  double requested_s = 0.0;
+  std::string sim, dust;
+  bool has_dust = false;
+};
+
+StateParts read_state_parts(const char* data, std::size_t size, const std::string& what,
+                            const std::uint64_t* case_fingerprint) {
+  dustwake::io::StateReader r(data, size, what);
+  r.tag("DWH1");
+  std::uint32_t format = 0, order = 0;
+  std::uint8_t double_size = 0, long_size = 0;
+  std::uint64_t print = 0;
+  r(format, order, double_size, long_size);
+  if (format != kStateFormat || order != kByteOrderMark || double_size != sizeof(double) ||
+      long_size != sizeof(long))
+    throw dustwake::StateError(what + ": written by another build (format " +
+                               std::to_string(format) + ", this build reads format " +
+                               std::to_string(kStateFormat) + " in its own byte order)");
+  r(print);
+  if (case_fingerprint && print != *case_fingerprint)
+    throw dustwake::StateError(what + ": it is the state of another case (the case text differs)");
+  StateParts p;
+  r(p.collectives, p.requested_s, p.sim, p.has_dust);
+  if (p.has_dust) r(p.dust);
+  r.finish();
+  return p;
+}
+
+// Loads a state (already checked by read_state_parts) into the handle: all or nothing.
+void load_parts(dw_sim& s, const StateParts& p, const std::string& what) {
+  if (p.collectives != held_collectives(s))
+    throw dustwake::StateError(what + ": its held collectives differ from this handle's");
+  if (p.has_dust != bool(s.dust))
+    throw dustwake::StateError(what + ": " + (p.has_dust ? "it has dust, this case none"
+                                                         : "it has no dust, this case has"));
+  const std::string sim_before = s.sim->save_state(dustwake::StateSave::undisturbed);
+  s.sim->load_state(p.sim);
+  try {
+    if (s.dust) s.dust->load_state(p.dust);
+  } catch (...) {
+    s.sim->load_state(sim_before);
+    throw;
+  }
+  s.requested_s = p.requested_s;
+}
+
+void load_state_bytes(dw_sim& s, const std::string& bytes) {
+  const std::uint64_t print = fingerprint(s.case_text);
+  load_parts(s, read_state_parts(bytes.data(), bytes.size(), "state", &print), "state");
+}
+
 // One internal step: dust in the air at the step's start, then the wake (case_runner's order).
 // Returns false when a callback asked to stop.
 bool internal_step(dw_sim& s) {
   const dustwake::DustCounters before =
       s.dust ? s.dust->counters() : dustwake::DustCounters{};
-  try {
-    if (s.dust) {
-      const Simulation& sim = *s.sim;
-      s.dust->step(sim.dt(), [&sim](const double* p, std::size_t n, double* v) {
-        sim.velocity(p, n, v);
-      });
-    }
-    s.sim->step();
-  } catch (const std::bad_alloc&) {
-    s.failed = true;
-    throw;
-  } catch (const std::runtime_error& e) {
-    s.failed = true;
-    fail(DW_ERR_NUMERICAL, e.what());
-  } catch (...) {
-    s.failed = true;
-    throw;
+  if (s.dust) {
+    const Simulation& sim = *s.sim;
+    s.dust->step(sim.dt(), [&sim](const double* p, std::size_t n, double* v) {
+      sim.velocity(p, n, v);
+    });
   }
+  s.sim->step();
   if (!s.dust || !s.event_fn || s.event_mask == 0) return true;
   const dustwake::DustCounters& after = s.dust->counters();
   const std::pair<dw_event_kind, long> happened[] = {
@@ -314,13 +402,43 @@ void advance_to(dw_sim& s, double target) {
   target = std::max(target, s.requested_s);
   const long steps = steps_until(*s.sim, target);
   check_hubs_above_ground(s, steps);
+  if (steps == 0) {
+    s.requested_s = target;
+    return;
+  }
   const ThreadScope threads(s.held.run.threads);
-  for (long k = 0; k < steps; ++k)
-    if (!internal_step(s)) {
-      s.requested_s = s.sim->time();
-      fail(DW_ERR_STOPPED_BY_CALLBACK, "an event callback returned non-zero at t = " +
-                                           number(s.sim->time()) + " s");
+  // To undo the call if a step fails; taking it leaves the stepping undisturbed, so a frame
+  // loop through this API steps exactly as the C++ engine does.
+  const std::string before = state_bytes(s, dustwake::StateSave::undisturbed);
+  const double step_start = s.sim->time();
+  bool stopped = false;
+  try {
+    for (long k = 0; k < steps && !stopped; ++k) stopped = !internal_step(s);
+  } catch (...) {
+    const double failed_at = s.sim->time();
+    try {
+      load_state_bytes(s, before);
+    } catch (...) {
+      s.failed = true;
+      fail(DW_ERR_NUMERICAL, "an internal step from t = " + number(failed_at) +
+                                 " s failed and could not be undone");
     }
+    try {
+      throw;
+    } catch (const std::bad_alloc&) {
+      fail(DW_ERR_MEMORY, "out of memory in the internal step from t = " + number(failed_at) +
+                              " s; the call was undone (t = " + number(step_start) + " s)");
+    } catch (const std::exception& e) {
+      fail(DW_DISCARD, "the internal step from t = " + number(failed_at) + " s failed (" +
+                           e.what() + "); the call was undone (t = " + number(step_start) +
+                           " s): retry with a smaller dt_s or changed controls");
+    }
+  }
+  if (stopped) {
+    s.requested_s = s.sim->time();
+    fail(DW_ERR_STOPPED_BY_CALLBACK, "an event callback returned non-zero at t = " +
+                                         number(s.sim->time()) + " s");
+  }
   s.requested_s = target;
 }
 
@@ -362,14 +480,14 @@ const char* dw_last_error(const dw_sim* sim) {
 dw_status dw_sim_create_from_string(const char* toml, dw_sim** sim) {
   return create("dw_sim_create_from_string", sim, [&] {
     require_pointer(toml, "toml");
-    return make_sim(dustwake::parse_case(toml, {}, "<string>"));
+    return make_sim(toml, "<string>");
   });
 }
 
 dw_status dw_sim_create_from_file(const char* path, dw_sim** sim) {
   return create("dw_sim_create_from_file", sim, [&] {
     require_pointer(path, "path");
-    return make_sim(dustwake::parse_case(read_file(path), {}, path));
+    return make_sim(read_file(path), path);
   });
 }
 
@@ -493,6 +611,42 @@ dw_status dw_sim_hub_motion(const dw_sim* sim, size_t rotor, double position_m[3
     require_pointer(velocity_mps, "velocity_mps");
     copy3(sim->sim->hub_position(r, sim->requested_s).data(), position_m);
     copy3(sim->sim->hub_velocity(r).data(), velocity_mps);
+  });
+}
+
+dw_status dw_sim_set_hub_attitude(dw_sim* sim, size_t rotor, const double roll_pitch_yaw_deg[3],
+                                  const double angular_velocity_rad_s[3]) {
+  return guard(sim, "dw_sim_set_hub_attitude", Access::write, [&] {
+    const std::size_t r = checked_rotor(*sim, rotor);
+    require_pointer(roll_pitch_yaw_deg, "roll_pitch_yaw_deg");
+    require_pointer(angular_velocity_rad_s, "angular_velocity_rad_s");
+    static const char* const a_names[] = {"roll_pitch_yaw_deg[0]", "roll_pitch_yaw_deg[1]",
+                                          "roll_pitch_yaw_deg[2]"};
+    static const char* const w_names[] = {"angular_velocity_rad_s[0]", "angular_velocity_rad_s[1]",
+                                          "angular_velocity_rad_s[2]"};
+    for (int k = 0; k < 3; ++k) {
+      require_finite(roll_pitch_yaw_deg[k], a_names[k]);
+      require_finite(angular_velocity_rad_s[k], w_names[k]);
+      if (std::abs(roll_pitch_yaw_deg[k]) > 360.0)
+        fail(DW_ERR_ARGUMENT, std::string(a_names[k]) + " = " + number(roll_pitch_yaw_deg[k]) +
+                                  " deg is out of range [-360, 360]");
+      if (std::abs(angular_velocity_rad_s[k]) > 100.0)
+        fail(DW_ERR_ARGUMENT, std::string(w_names[k]) + " = " + number(angular_velocity_rad_s[k]) +
+                                  " rad/s is out of range [-100, 100]");
+    }
+    sim->sim->set_hub_attitude(
+        r, sim->requested_s, {roll_pitch_yaw_deg[0], roll_pitch_yaw_deg[1], roll_pitch_yaw_deg[2]},
+        {angular_velocity_rad_s[0], angular_velocity_rad_s[1], angular_velocity_rad_s[2]});
+  });
+}
+
+dw_status dw_sim_hub_attitude(const dw_sim* sim, size_t rotor, double roll_pitch_yaw_deg[3],
+                              double angular_velocity_rad_s[3], double shaft_axis[3]) {
+  return guard(sim, "dw_sim_hub_attitude", Access::read, [&] {
+    const std::size_t r = checked_rotor(*sim, rotor);
+    if (roll_pitch_yaw_deg) copy3(sim->sim->hub_attitude_deg(r, sim->requested_s).data(), roll_pitch_yaw_deg);
+    if (angular_velocity_rad_s) copy3(sim->sim->hub_angular_velocity(r).data(), angular_velocity_rad_s);
+    if (shaft_axis) copy3(sim->sim->shaft_axis(r, sim->requested_s).data(), shaft_axis);
   });
 }
 
@@ -696,6 +850,85 @@ dw_status dw_sim_set_event_callback(dw_sim* sim, unsigned mask, dw_event_fn fn, 
     sim->event_fn = fn;
     sim->event_mask = fn ? mask : 0;
     sim->event_user_data = fn ? user_data : nullptr;
+  });
+}
+
+dw_status dw_sim_state_size(const dw_sim* sim, size_t* size) {
+  return guard(sim, "dw_sim_state_size", Access::read, [&] {
+    require_pointer(size, "size");
+    *size = state_bytes(*sim, dustwake::StateSave::undisturbed).size();  // the same length
+  });
+}
+
+dw_status dw_sim_get_state(const dw_sim* sim, void* buffer, size_t capacity, size_t* size) {
+  return guard(sim, "dw_sim_get_state", Access::read, [&] {
+    require_pointer(size, "size");
+    const std::string bytes = state_bytes(*sim);
+    if (capacity < bytes.size()) {
+      *size = bytes.size();
+      fail(DW_ERR_ARGUMENT, "capacity = " + std::to_string(capacity) + " bytes is less than the " +
+                                std::to_string(bytes.size()) + " bytes of the state (now in *size)");
+    }
+    require_pointer(buffer, "buffer");
+    std::memcpy(buffer, bytes.data(), bytes.size());
+    *size = bytes.size();
+  });
+}
+
+dw_status dw_sim_set_state(dw_sim* sim, const void* buffer, size_t size) {
+  return guard(sim, "dw_sim_set_state", Access::write, [&] {
+    require_pointer(buffer, "buffer");
+    try {
+      load_state_bytes(*sim, std::string(static_cast<const char*>(buffer), size));
+    } catch (const dustwake::StateError& e) {
+      fail(DW_ERR_ARGUMENT, e.what());
+    }
+  });
+}
+
+dw_status dw_sim_save_checkpoint(const dw_sim* sim, const char* path) {
+  return guard(sim, "dw_sim_save_checkpoint", Access::read, [&] {
+    require_pointer(path, "path");
+    dustwake::io::StateWriter w;
+    w.tag("DWCK");
+    w(kStateFormat, sim->case_name, sim->case_text, state_bytes(*sim));
+    try {
+      dustwake::io::write_file_atomically(path, w.bytes());
+    } catch (const std::runtime_error& e) {
+      fail(DW_ERR_IO, e.what());
+    }
+  });
+}
+
+dw_status dw_sim_create_from_checkpoint(const char* path, dw_sim** sim) {
+  return create("dw_sim_create_from_checkpoint", sim, [&] {
+    require_pointer(path, "path");
+    const std::string file = read_file(path);
+    std::string name, text, state;
+    StateParts parts;
+    try {
+      dustwake::io::StateReader r(file.data(), file.size(), std::string("checkpoint '") + path + "'");
+      std::uint32_t format = 0;
+      r.tag("DWCK");
+      r(format);
+      if (format != kStateFormat)
+        throw dustwake::StateError(std::string("checkpoint '") + path + "': format " +
+                                   std::to_string(format) + ", this build reads format " +
+                                   std::to_string(kStateFormat));
+      r(name, text, state);
+      r.finish();
+      const std::uint64_t print = fingerprint(text);
+      parts = read_state_parts(state.data(), state.size(), std::string("checkpoint '") + path + "'", &print);
+    } catch (const dustwake::StateError& e) {
+      fail(DW_ERR_IO, e.what());
+    }
+    auto s = make_sim(text, name, &parts.collectives);
+    try {
+      load_parts(*s, parts, std::string("checkpoint '") + path + "'");
+    } catch (const dustwake::StateError& e) {
+      fail(DW_ERR_IO, e.what());
+    }
+    return s;
   });
 }
 

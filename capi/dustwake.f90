@@ -239,6 +239,59 @@ module dustwake
       type(c_funptr), value :: fn
       type(c_ptr), value :: user_data
     end function
+
+    integer(c_int) function dw_sim_set_hub_attitude(sim, rotor, roll_pitch_yaw_deg, &
+        angular_velocity_rad_s) bind(c, name="dw_sim_set_hub_attitude")
+      import :: c_int, c_ptr, c_size_t, c_double
+      type(c_ptr), value :: sim
+      integer(c_size_t), value :: rotor
+      real(c_double), dimension(3), intent(in) :: roll_pitch_yaw_deg, angular_velocity_rad_s
+    end function
+
+    integer(c_int) function dw_sim_hub_attitude(sim, rotor, roll_pitch_yaw_deg, &
+        angular_velocity_rad_s, shaft_axis) bind(c, name="dw_sim_hub_attitude")
+      import :: c_int, c_ptr, c_size_t, c_double
+      type(c_ptr), value :: sim
+      integer(c_size_t), value :: rotor
+      real(c_double), dimension(3), intent(out) :: roll_pitch_yaw_deg, angular_velocity_rad_s, &
+                                                   shaft_axis
+    end function
+
+    ! State: checkpoints and roll-back (dustwake.h). buffer: c_loc of an integer(c_int8_t)
+    ! (or any) target array of at least size bytes.
+    integer(c_int) function dw_sim_state_size(sim, size) bind(c, name="dw_sim_state_size")
+      import :: c_int, c_ptr, c_size_t
+      type(c_ptr), value :: sim
+      integer(c_size_t), intent(out) :: size
+    end function
+
+    integer(c_int) function dw_sim_get_state(sim, buffer, capacity, size) &
+        bind(c, name="dw_sim_get_state")
+      import :: c_int, c_ptr, c_size_t
+      type(c_ptr), value :: sim, buffer
+      integer(c_size_t), value :: capacity
+      integer(c_size_t), intent(out) :: size
+    end function
+
+    integer(c_int) function dw_sim_set_state(sim, buffer, size) bind(c, name="dw_sim_set_state")
+      import :: c_int, c_ptr, c_size_t
+      type(c_ptr), value :: sim, buffer
+      integer(c_size_t), value :: size
+    end function
+
+    integer(c_int) function dw_sim_save_checkpoint(sim, path) &
+        bind(c, name="dw_sim_save_checkpoint")
+      import :: c_int, c_ptr, c_char
+      type(c_ptr), value :: sim
+      character(kind=c_char), dimension(*), intent(in) :: path  ! NUL-terminated
+    end function
+
+    integer(c_int) function dw_sim_create_from_checkpoint(path, sim) &
+        bind(c, name="dw_sim_create_from_checkpoint")
+      import :: c_int, c_ptr, c_char
+      character(kind=c_char), dimension(*), intent(in) :: path  ! NUL-terminated
+      type(c_ptr), intent(out) :: sim
+    end function
   end interface
 
 contains
@@ -277,6 +330,20 @@ contains
     character(len=*), intent(in) :: path
     type(c_ptr), intent(out) :: sim
     status = dw_sim_create_from_file(trim(path) // c_null_char, sim)
+  end function
+
+  !> dw_sim_save_checkpoint with a Fortran string (trailing blanks dropped).
+  integer(c_int) function dw_sim_save_checkpoint_f(sim, path) result(status)
+    type(c_ptr), intent(in) :: sim
+    character(len=*), intent(in) :: path
+    status = dw_sim_save_checkpoint(sim, trim(path) // c_null_char)
+  end function
+
+  !> dw_sim_create_from_checkpoint with a Fortran string (trailing blanks dropped).
+  integer(c_int) function dw_sim_create_from_checkpoint_f(path, sim) result(status)
+    character(len=*), intent(in) :: path
+    type(c_ptr), intent(out) :: sim
+    status = dw_sim_create_from_checkpoint(trim(path) // c_null_char, sim)
   end function
 
   !> dw_last_error as a Fortran string (sim may be c_null_ptr: the thread's last message).

@@ -44,12 +44,12 @@ extern "C" {
  */
 #define DW_STATUS_LIST(X)                                                                      \
   X(DW_OK, 0, "success")                                                                       \
-  X(DW_DISCARD, 1, "step discarded: retry with a smaller step (not returned by this version)") \
+  X(DW_DISCARD, 1, "step discarded: the state is as before the call; retry with a smaller step") \
   X(DW_ERR_NULL, -1, "a required handle or pointer is NULL")                                   \
   X(DW_ERR_ARGUMENT, -2, "an argument is not finite, out of range or of the wrong size")       \
   X(DW_ERR_CASE, -3, "the case is not valid TOML, breaks a rule of the case, or cannot be run") \
   X(DW_ERR_STATE, -4, "call out of order: re-entered from a callback, before the first step, or after a failure") \
-  X(DW_ERR_NUMERICAL, -5, "numerical failure in a step (the handle cannot step any more)")     \
+  X(DW_ERR_NUMERICAL, -5, "numerical failure that could not be undone (the handle cannot step any more)") \
   X(DW_ERR_STOPPED_BY_CALLBACK, -6, "an event callback returned non-zero")                     \
   X(DW_ERR_IO, -7, "a file could not be read")                                                 \
   X(DW_ERR_MEMORY, -8, "out of memory")                                                        \
@@ -178,9 +178,15 @@ DW_API dw_status dw_sim_step(dw_sim* sim, double dt_s);
  * @return DW_OK; DW_ERR_NULL; DW_ERR_ARGUMENT; DW_ERR_STATE (from a callback, or after a
  *         failure); DW_ERR_STOPPED_BY_CALLBACK (the steps before and including the one whose
  *         callback stopped are done and the requested time is set back to dw_sim_time());
- *         DW_ERR_NUMERICAL (the wake integrator failed inside a step: the state is that of a
+ *         DW_DISCARD (an internal step failed numerically, e.g. the wake integrator needed
+ *         more than `wake.max_substeps` steps: the whole call is undone, state and both
+ *         clocks are as before it, and dw_last_error() says which step failed and why; the
+ *         caller may retry with a smaller dt_s, which stops before the failing step, or after
+ *         changing the controls. Callbacks may have been called for the undone steps);
+ *         DW_ERR_MEMORY (out of memory inside a step; also undone);
+ *         DW_ERR_NUMERICAL only where undoing itself failed: the state is then that of a
  *         half-done step, so every later call but dw_sim_destroy() and dw_last_error()
- *         returns DW_ERR_STATE).
+ *         returns DW_ERR_STATE.
  */
 DW_API dw_status dw_sim_advance_to(dw_sim* sim, double t_s);
 /** The simulated time, s: where the state is (a whole number of internal steps). */
@@ -220,9 +226,8 @@ DW_API dw_status dw_sim_collective(const dw_sim* sim, size_t rotor, double* coll
  * Flies a rotor's hub: it is at `position_m` (m) at the requested time and moves from there in
  * a straight line with `velocity_mps` (m/s, each |component| <= 1000) until the next call.
  * The blades turn about the hub, their lift sees the hub's motion, and the wake is emitted
- * from where the blades are. Call it every frame with the aircraft's state; the hub's
- * attitude stays level (shaft along +z): tilting it is not supported by this version. A
- * position that jumps away from the path of the previous call moves the blades at once and
+ * from where the blades are. Call it every frame with the aircraft's state (and
+ * dw_sim_set_hub_attitude() with its attitude). A position that jumps away from the path of the previous call moves the blades at once and
  * stretches only the newest wake cell, so feed positions consistent with the velocities.
  * The dust bed and the dust domain stay where the case put them.
  * @return DW_ERR_ARGUMENT for a non-finite value or, with ground images, position z <= 0.
@@ -237,6 +242,29 @@ DW_API dw_status dw_sim_hub_motion(const dw_sim* sim, size_t rotor, double posit
  * continuous). The internal step becomes `wake.azimuth_step_deg` at the fastest rotor's new
  * speed, so the number of internal steps per frame changes with it.
  */
+/**
+ * Tilts and turns a rotor's hub: at the requested time its attitude is roll, pitch, yaw
+ * (`roll_pitch_yaw_deg`, deg, each finite and |.| <= 360) and it turns from there at the
+ * constant `angular_velocity_rad_s` (rad/s, case frame, each |component| <= 100) until the
+ * next call. Case frame: x forward, y left, z up; the hub frame is
+ * R = Rz(yaw) Ry(-pitch) Rx(roll), so pitch > 0 is nose up and tilts the shaft (and the
+ * thrust) aft, axis (-sin pitch, 0, cos pitch); roll > 0 is right side down, axis
+ * (0, -sin roll, cos roll); yaw > 0 turns counterclockwise seen from above. The blades turn
+ * in the hub plane, their sections see the frame's turning (w x r), the thrust of
+ * dw_sim_rotor_loads() is along the shaft axis, and the wake is shed from where the blades
+ * are. A hub created level stays level until this is called.
+ * @return DW_ERR_ARGUMENT for a non-finite or out-of-range value.
+ */
+DW_API dw_status dw_sim_set_hub_attitude(dw_sim* sim, size_t rotor,
+                                         const double roll_pitch_yaw_deg[3],
+                                         const double angular_velocity_rad_s[3]);
+/**
+ * A rotor's attitude at the requested time (roll and yaw in (-180, 180], pitch in [-90, 90],
+ * deg), its angular velocity (rad/s) and its unit shaft axis; any output may be NULL.
+ */
+DW_API dw_status dw_sim_hub_attitude(const dw_sim* sim, size_t rotor,
+                                     double roll_pitch_yaw_deg[3],
+                                     double angular_velocity_rad_s[3], double shaft_axis[3]);
 DW_API dw_status dw_sim_set_rpm(dw_sim* sim, size_t rotor, double rpm);
 /** A rotor's speed, rpm. */
 DW_API dw_status dw_sim_rpm(const dw_sim* sim, size_t rotor, double* rpm);
@@ -337,6 +365,54 @@ DW_API dw_status dw_sim_line_of_sight(const dw_sim* sim, const double* eye_m, si
  */
 DW_API dw_status dw_sim_set_event_callback(dw_sim* sim, unsigned mask, dw_event_fn fn,
                                            void* user_data);
+/**@}*/
+
+/* ---------------------------------------------------------------------------------------- */
+/** @name State: checkpoints and roll-back
+ * The state is everything a step changes: the wake, the blade kinematics and controls set
+ * through this API, trim and revolution averages, every dust cluster, the bed, the random
+ * streams, the counters and the ledger, and both clocks. It does not include the event
+ * callback (a restored handle has the callback of the handle it is restored into, or none).
+ * Restoring a state and stepping on gives, bit for bit, what the saved handle gives after
+ * the save. Saving (dw_sim_get_state(), dw_sim_save_checkpoint()) restarts the wake
+ * integrator's step-size control at the next internal step, in the saved handle too, because
+ * ARKODE's memory of its last steps is not part of any state: a run that saves states
+ * differs, within the integrator's tolerance (`wake.rtol`), from one that does not. The
+ * bytes are those of this build (byte order, sizes, format version): they are for
+ * a restart on the same machine and version, not an archive format.
+ */
+/**@{*/
+
+/** The size of the state now, bytes (it grows and shrinks with the wake and the dust). */
+DW_API dw_status dw_sim_state_size(const dw_sim* sim, size_t* size);
+/**
+ * Copies the state into `buffer` (owned by the caller, `capacity` bytes) and its size into
+ * `*size`. If capacity < the size, nothing is copied, `*size` is the size needed, and
+ * DW_ERR_ARGUMENT is returned.
+ */
+DW_API dw_status dw_sim_get_state(const dw_sim* sim, void* buffer, size_t capacity,
+                                  size_t* size);
+/**
+ * Restores a state from dw_sim_get_state() of a handle created from the same case text (this
+ * handle, to roll back, or another). The buffer is read, not kept.
+ * @return DW_ERR_ARGUMENT (and nothing changed) when the bytes are not such a state:
+ *         damaged, truncated, of another case or another build; the message says which.
+ */
+DW_API dw_status dw_sim_set_state(dw_sim* sim, const void* buffer, size_t size);
+/**
+ * Writes a checkpoint file: the case text the handle was created from and its state. The
+ * file is written to a temporary name and renamed, so an existing checkpoint is replaced
+ * whole or not at all.
+ * @return DW_ERR_IO when the file cannot be written.
+ */
+DW_API dw_status dw_sim_save_checkpoint(const dw_sim* sim, const char* path);
+/**
+ * Creates a new handle from a checkpoint file (dw_sim_save_checkpoint()): the case is read
+ * from the file (no trim is run: the collectives are the saved ones) and the state restored.
+ * @return as dw_sim_create_from_string(); DW_ERR_IO when the file cannot be read or is not a
+ *         checkpoint of this build.
+ */
+DW_API dw_status dw_sim_create_from_checkpoint(const char* path, dw_sim** sim);
 /**@}*/
 
 #ifdef __cplusplus

@@ -97,6 +97,10 @@ struct WakeSettings {
   double squire_delta = 100.0;       ///< wake.squire_delta: turbulent-viscosity factor, [1, 1e4]
   double rtol = 1e-3;                ///< wake.rtol: ARKODE relative tolerance, [1e-10, 1e-1]
   double atol_m = 1e-2;              ///< wake.atol_m: ARKODE absolute tolerance, m, [1e-12, 1]
+  /// wake.max_substeps: at most this many ARKODE steps per emission step, [1, 1e6]; a step
+  /// that needs more fails (through the C API: DW_DISCARD, the call undone), which bounds
+  /// the work of one frame of a coupled simulator.
+  long max_substeps = 100000;
   WakeStart start = WakeStart::prescribed;  ///< wake.start: "prescribed" | "impulsive"
   /// wake.velocity: "direct" | "tree" | "auto". "auto" builds a tree from 2000 segments,
   /// 128 points and 2e6 segment-point pairs up, counts the work it would do and uses it

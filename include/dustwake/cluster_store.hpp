@@ -54,7 +54,17 @@ struct ClusterStore {
   /// Mass of slot i, kg: weight x rho_p pi d^3 / 6.
   double mass(std::size_t i) const;
 
+  /// Every array and the next id, for a saved state (dustwake/state.hpp; the archive is
+  /// internal). Loading checks that the arrays have one length.
+  template <class Archive>
+  void transfer_state(Archive& a) {
+    a(x, y, z, vx, vy, vz, vx1, vy1, vz1, vx2, vy2, vz2, history, diameter, density, weight,
+      state, origin, birth_time, id, size_class, site, next_id_);
+    if constexpr (!Archive::saving) check_lengths();
+  }
+
  private:
+  void check_lengths() const;  // throws StateError
   std::uint64_t next_id_ = 0;
 };
 

@@ -29,11 +29,13 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "dustwake/case.hpp"
 #include "dustwake/cluster_store.hpp"
 #include "dustwake/dust_events.hpp"
+#include "dustwake/state.hpp"
 
 namespace dustwake {
 
@@ -115,6 +117,12 @@ class DustCloud {
   /// Advances every cluster by dt (s, > 0) in the air velocity `air` of the carrier at time().
   void step(double dt, const AirVelocity& air);
   double time() const;
+
+  /// The whole dynamic state (dustwake/state.hpp): clusters, bed, random streams, counters.
+  std::string save_state() const;
+  /// Restores a state from save_state() of a DustCloud of the same case. Throws StateError
+  /// (and changes nothing) for bytes that are not one. Registered callbacks stay.
+  void load_state(const std::string& bytes);
 
   const ClusterStore& clusters() const;
   const std::vector<SizeClass>& size_classes() const;

@@ -15,15 +15,17 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "dustwake/case.hpp"
+#include "dustwake/state.hpp"
 
 namespace dustwake {
 
 /// Instantaneous loads of one rotor at the last solved step.
 struct RotorResult {
-  double thrust_N = 0.0;          ///< along +z
+  double thrust_N = 0.0;          ///< along the shaft axis (+z for a level hub)
   double torque_Nm = 0.0;
   double power_W = 0.0;           ///< shaft power Omega Q
   double induced_power_W = 0.0;
@@ -41,6 +43,9 @@ struct FilamentSnapshot {
   std::vector<double> core_radius;  ///< m
   int rotor = 0;
 };
+
+/// See Simulation::save_state().
+enum class StateSave { exact, undisturbed };
 
 /// Which quantity a rotor's collective is trimmed to, once per rotor revolution.
 enum class TrimTarget { none, thrust, induced_power };
@@ -76,6 +81,21 @@ class Simulation {
                       const Vec3Array& velocity_mps);
   Vec3Array hub_position(std::size_t rotor, double time_s) const;  ///< m, at time_s
   Vec3Array hub_velocity(std::size_t rotor) const;                 ///< m/s
+  /// Tilts and turns `rotor`'s hub: at `at_time_s` its attitude is `roll_pitch_yaw_deg` and
+  /// from then on it turns at the constant `angular_velocity_rad_s` (case frame). The angles
+  /// (case frame x forward, y left, z up) make the hub frame R = Rz(yaw) Ry(-pitch) Rx(roll):
+  /// pitch > 0 is nose up and tilts the shaft aft, axis (-sin pitch, 0, cos pitch); roll > 0
+  /// is right side down, axis (0, -sin roll, cos roll); yaw turns the frame counterclockwise
+  /// seen from above. The blades turn in the hub plane about the shaft axis, their sections
+  /// see the frame's motion, and the wake is shed from where they are.
+  void set_hub_attitude(std::size_t rotor, double at_time_s, const Vec3Array& roll_pitch_yaw_deg,
+                        const Vec3Array& angular_velocity_rad_s);
+  /// `rotor`'s attitude at time_s as roll, pitch, yaw, deg (pitch in [-90, 90], the others in
+  /// (-180, 180]), and its angular velocity, rad/s.
+  Vec3Array hub_attitude_deg(std::size_t rotor, double time_s) const;
+  Vec3Array hub_angular_velocity(std::size_t rotor) const;
+  /// Unit shaft axis of `rotor` at time_s (the sense of its thrust), case frame.
+  Vec3Array shaft_axis(std::size_t rotor, double time_s) const;
   /// Sets `rotor`'s speed (> 0) from time() on; the blade azimuth stays continuous. dt()
   /// becomes wake.azimuth_step_deg at the fastest rotor's new speed, and the revolution mean
   /// (and any trim) starts a new revolution.
@@ -92,6 +112,19 @@ class Simulation {
   /// Air velocity (wind + induced by all wakes and blades, images included), m/s, at the n
   /// points (3 n doubles each, x0 y0 z0 x1 ...).
   void velocity(const double* points, std::size_t n, double* velocity) const;
+
+  /// The whole dynamic state (dustwake/state.hpp): what a Simulation built from the same case
+  /// needs to step on exactly as this one would. ARKODE's error controller remembers the last
+  /// steps, which no state holds, so with StateSave::exact this Simulation restarts its wake
+  /// integrator at the next step from the saved step size, as a loaded copy will: both then
+  /// step on bit for bit alike, and the wake moves by the restart only within the
+  /// integrator's tolerance. StateSave::undisturbed leaves this Simulation stepping as if
+  /// nothing was saved (for undoing a failed step); a copy loaded from it matches this one's
+  /// future within the tolerance, not bit for bit.
+  std::string save_state(StateSave how = StateSave::exact) const;
+  /// Restores a state from save_state() of a Simulation of the same case. Throws StateError
+  /// (and changes nothing) for bytes that are not one.
+  void load_state(const std::string& bytes);
 
   std::size_t markers() const;       ///< free wake markers now
   long rhs_evaluations() const;      ///< ARKODE right-hand-side calls so far

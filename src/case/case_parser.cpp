@@ -405,6 +405,7 @@ WakeSettings read_wake(const Reporter& rep, const toml::table* table) {
   w.squire_delta = s.number("squire_delta", w.squire_delta, closed(1, 1e4));
   w.rtol = s.number("rtol", w.rtol, closed(1e-10, 1e-1));
   w.atol_m = s.number("atol_m", w.atol_m, closed(1e-12, 1));
+  w.max_substeps = long(s.integer("max_substeps", w.max_substeps, closed(1, 1e6)));
   w.start = s.choice<WakeStart>(
       "start", w.start,
       {{"prescribed", WakeStart::prescribed}, {"impulsive", WakeStart::impulsive}});

@@ -2,6 +2,10 @@
 #include "dustwake/cluster_store.hpp"
 
 #include "dust/grain_physics.hpp"
+#include "dustwake/state.hpp"
+
+#include <cmath>
+#include <string>
 
 namespace dustwake {
 namespace {
@@ -34,6 +38,29 @@ std::size_t ClusterStore::add(double px, double py, double pz, double diameter_m
   size_class.push_back(cls);
   site.push_back(bed_site);
   return x.size() - 1;
+}
+
+void ClusterStore::check_lengths() const {
+  const std::size_t n = x.size();
+  for (std::size_t len : {y.size(), z.size(), vx.size(), vy.size(), vz.size(), vx1.size(),
+                          vy1.size(), vz1.size(), vx2.size(), vy2.size(), vz2.size(),
+                          history.size(), diameter.size(), density.size(), weight.size(),
+                          state.size(), origin.size(), birth_time.size(), id.size(),
+                          size_class.size(), site.size()})
+    if (len != n)
+      throw StateError("cluster state: the arrays have different lengths (" + std::to_string(n) +
+                       " and " + std::to_string(len) + ")");
+  // Values the step would index or divide by must be sane; a damaged position or speed would
+  // make a cell index from a NaN.
+  auto finite = [](double v) { return std::isfinite(v); };
+  for (std::size_t i = 0; i < n; ++i)
+    if (id[i] >= next_id_ || std::uint8_t(state[i]) > 3 || std::uint8_t(origin[i]) > 5 ||
+        history[i] > 2 || site[i] < -1 || !finite(x[i]) || !finite(y[i]) || !finite(z[i]) ||
+        !finite(vx[i]) || !finite(vy[i]) || !finite(vz[i]) || !finite(vx1[i]) ||
+        !finite(vy1[i]) || !finite(vz1[i]) || !finite(vx2[i]) || !finite(vy2[i]) ||
+        !finite(vz2[i]) || !(diameter[i] > 0.0) || !(density[i] > 0.0) ||
+        !(weight[i] >= 0.0) || !finite(weight[i]) || !finite(birth_time[i]))
+      throw StateError("cluster state: cluster slot " + std::to_string(i) + " is damaged");
 }
 
 void ClusterStore::compact(const std::vector<char>& keep) {

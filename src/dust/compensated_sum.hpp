@@ -14,6 +14,10 @@ struct CompensatedSum {
     sum = t;
   }
   double value() const { return sum + carry; }
+  template <class Archive>
+  void transfer_state(Archive& a) {
+    a(sum, carry);
+  }
 };
 
 }  // namespace dustwake::dust

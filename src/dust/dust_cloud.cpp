@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <queue>
+#include <sstream>
+#include <string>
 #include <unordered_map>
 
 #include <boost/random/mersenne_twister.hpp>
@@ -18,6 +20,7 @@
 #include "dust/grain_physics.hpp"
 #include "dust/ground_reservoir.hpp"
 #include "dust/random_streams.hpp"
+#include "io/state_archive.hpp"
 
 namespace dustwake {
 namespace {
@@ -102,6 +105,64 @@ struct DustCloud::Impl {
     for (std::size_t i = 0; i < cloud.store.size(); ++i) initial.add(cloud.store.mass(i));
     initial.add(reservoir.total_kg());
     initial_kg = initial.value();
+  }
+
+  // Everything a step changes (dustwake/state.hpp); the layout, classes and settings come
+  // from the case. The random engines go as Boost.Random's own text form of their state.
+  template <class Archive>
+  void transfer_state(Archive& a) {
+    a.tag("DUST");
+    std::uint64_t classes = cloud.classes.size();
+    a(classes);
+    if (classes != cloud.classes.size())
+      throw StateError("dust state: it has " + std::to_string(classes) + " size classes, this case " +
+                       std::to_string(cloud.classes.size()));
+    a(t, counters.entrainments, counters.depositions, counters.exits, counters.impacts,
+      counters.rebounds, counters.ejections, counters.returned_to_bed, counters.merges,
+      counters.merged_away, exited_kg, exited_weight, first_mobilised, closest_lift_off);
+    transfer_text(a, turbulence_rng);
+    transfer_text(a, bombardment_rng);
+    transfer_text(a, merging_rng);
+    transfer_text(a, normal);
+    const std::size_t cells = reservoir.cells_times_classes();
+    a.tag("BED_");
+    a(reservoir);
+    a.tag("CLUS");
+    a(cloud.store);
+    if constexpr (!Archive::saving) {
+      for (const auto* v : {&exited_weight, &first_mobilised, &closest_lift_off})
+        if (v->size() != cloud.classes.size())
+          throw StateError("dust state: a per-class list does not match the case's size classes");
+      if (reservoir.cells_times_classes() != cells)
+        throw StateError("dust state: the bed's cells do not match the case's bed");
+      const ClusterStore& s = cloud.store;
+      for (std::size_t i = 0; i < s.size(); ++i)
+        if (s.size_class[i] < 0 || std::size_t(s.size_class[i]) >= cloud.classes.size() ||
+            s.site[i] >= std::int32_t(cloud.sites.size()))
+          throw StateError("dust state: cluster slot " + std::to_string(i) + " is damaged");
+      events.clear();
+      resting_by_cell.clear();
+      resting_index_built = false;
+    }
+  }
+  template <class Archive, class Engine>
+  static void transfer_text(Archive& a, Engine& engine) {
+    std::string text;
+    if constexpr (Archive::saving) {
+      std::ostringstream out;
+      out << engine;
+      text = out.str();
+    }
+    a(text);
+    if constexpr (!Archive::saving) {
+      // Boost's reader sets failbit at the end of the text even when it read it all, so the
+      // check is that the engine writes back the text it was read from.
+      std::istringstream in(text);
+      in >> engine;
+      std::ostringstream back;
+      back << engine;
+      if (back.str() != text) throw StateError("dust state: a random stream's state is damaged");
+    }
   }
 
   // zeta of paper Eq. 17: a standard normal variate truncated to [-1, 1] (SPEC 2), by
@@ -462,6 +523,25 @@ DustCloud::DustCloud(const Case& c) {
 DustCloud::~DustCloud() = default;
 
 double DustCloud::time() const { return impl_->t; }
+
+std::string DustCloud::save_state() const {
+  io::StateWriter w;
+  impl_->transfer_state(w);
+  return w.take();
+}
+
+void DustCloud::load_state(const std::string& bytes) {
+  const std::string before = save_state();  // to put back if `bytes` turn out damaged
+  try {
+    io::StateReader r(bytes.data(), bytes.size(), "dust state");
+    impl_->transfer_state(r);
+    r.finish();
+  } catch (...) {
+    io::StateReader back(before.data(), before.size(), "dust state");
+    impl_->transfer_state(back);
+    throw;
+  }
+}
 const ClusterStore& DustCloud::clusters() const { return impl_->cloud.store; }
 const std::vector<SizeClass>& DustCloud::size_classes() const { return impl_->cloud.classes; }
 const DustCounters& DustCloud::counters() const { return impl_->counters; }

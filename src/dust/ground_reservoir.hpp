@@ -30,6 +30,12 @@ class GroundReservoir {
   void give(long cell, int cls, double kg);
   /// Every cell's mass, summed with compensation, kg.
   double total_kg() const;
+  std::size_t cells_times_classes() const { return kg_.size(); }
+  /// The cells' mass (the layout comes from the case).
+  template <class Archive>
+  void transfer_state(Archive& a) {
+    a(kg_);
+  }
 
  private:
   double x0_ = 0.0, y0_ = 0.0, cell_ = 1.0;

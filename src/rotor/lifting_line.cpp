@@ -15,7 +15,7 @@ Section solve_section(const RotorGeometry& g, int blade, int panel, double t,
   // Air velocity relative to the moving blade section.
   const Vec3 w = air_velocity - g.point_velocity(blade, r, t);
   const double ut = -w.dot(g.motion_direction(blade, t));  // tangential, into the leading edge
-  const double up = -w.z();                                // down through the disk
+  const double up = -w.dot(g.shaft_axis(t));              // down through the disk
   Section s;
   s.phi = std::atan2(up, ut);
   s.alpha = g.pitch(collective_rad, r) - s.phi;

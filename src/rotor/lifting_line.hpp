@@ -19,6 +19,10 @@ struct Section {
   double alpha = 0.0;  ///< angle of attack, rad
   double speed = 0.0;  ///< relative speed in the blade-normal plane, sqrt(U_T^2 + U_P^2), m/s
   double cl = 0.0, cd = 0.0;
+  template <class Archive>
+  void transfer_state(Archive& a) {
+    a(gamma, phi, alpha, speed, cl, cd);
+  }
 };
 
 /// The section of panel `panel` of blade `blade` at time t in air moving at `air_velocity`
@@ -27,7 +31,7 @@ Section solve_section(const RotorGeometry& g, int blade, int panel, double t,
                       const Vec3& air_velocity, double collective_rad);
 
 struct RotorLoads {
-  double thrust_N = 0.0;         ///< along +z
+  double thrust_N = 0.0;         ///< along the shaft axis (+z for a level hub)
   double torque_Nm = 0.0;        ///< aerodynamic torque resisting the rotation
   double power_W = 0.0;          ///< Omega Q
   double induced_power_W = 0.0;  ///< from the lift tilted by the inflow, Omega sum(dL sin phi r)
@@ -35,6 +39,10 @@ struct RotorLoads {
   double CT = 0.0;               ///< T / (rho pi R^2 (Omega R)^2)
   double CP = 0.0;               ///< P / (rho pi R^2 (Omega R)^3)
   double collective_deg = 0.0;
+  template <class Archive>
+  void transfer_state(Archive& a) {
+    a(thrust_N, torque_Nm, power_W, induced_power_W, profile_power_W, CT, CP, collective_deg);
+  }
 };
 
 /// Loads from the sections [blade][panel]; rho is the air density, kg/m^3.

@@ -43,18 +43,37 @@ void RotorGeometry::set_rpm(double t, double rpm) {
   spec_.rpm = rpm;
 }
 
+void RotorGeometry::set_attitude(double t_ref, const Eigen::Matrix3d& attitude, const Vec3& rate) {
+  t_attitude_ = t_ref;
+  attitude_ref_ = attitude;
+  attitude_rate_ = rate;
+  level_ = attitude == Eigen::Matrix3d::Identity() && rate == Vec3::Zero();
+}
+
+// A constant angular velocity turns the frame about a fixed axis: R(t) = exp([w] dt) R_ref.
+Eigen::Matrix3d RotorGeometry::attitude(double t) const {
+  const double angle = attitude_rate_.norm() * (t - t_attitude_);
+  if (angle == 0.0) return attitude_ref_;
+  return Eigen::AngleAxisd(angle, attitude_rate_.normalized()).toRotationMatrix() * attitude_ref_;
+}
+
 Vec3 RotorGeometry::point(int blade, double r, double t) const {
   const double psi = azimuth(blade, t);
-  return hub(t) + r * Vec3(std::cos(psi), std::sin(psi), 0.0);
+  const Vec3 arm(r * std::cos(psi), r * std::sin(psi), 0.0);
+  return hub(t) + (level_ ? arm : Vec3(attitude(t) * arm));
 }
 
 Vec3 RotorGeometry::motion_direction(int blade, double t) const {
   const double psi = azimuth(blade, t);
-  return circulation_sign() * Vec3(-std::sin(psi), std::cos(psi), 0.0);
+  const Vec3 along = circulation_sign() * Vec3(-std::sin(psi), std::cos(psi), 0.0);
+  return level_ ? along : Vec3(attitude(t) * along);
 }
 
+// Hub velocity + Omega x r about the shaft + the hub frame's own turning, w x r.
 Vec3 RotorGeometry::point_velocity(int blade, double r, double t) const {
-  return hub_velocity_ + std::abs(omega_) * r * motion_direction(blade, t);
+  const Vec3 spin = std::abs(omega_) * r * motion_direction(blade, t);
+  if (level_) return hub_velocity_ + spin;
+  return hub_velocity_ + spin + attitude_rate_.cross(point(blade, r, t) - hub(t));
 }
 
 double RotorGeometry::pitch(double collective_rad, double r) const {

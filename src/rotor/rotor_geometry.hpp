@@ -1,7 +1,9 @@
 // RotorGeometry: where the blades of one rotor are at time t, and their lifting-line stations.
 //
 // The blades are straight lifting lines (quarter chord) in the hub plane, normal to the
-// shaft axis +z (precone and shaft tilt zero, SPEC 8.1). Panels between stations are
+// shaft axis (precone zero, SPEC 8.1). The hub frame is the case frame turned by the hub's
+// attitude (set_attitude(); level by default, shaft axis +z): azimuths are measured in it
+// from its x axis, and it may turn at a constant angular velocity between changes. Panels between stations are
 // refined toward the tip with half-cosine spacing, r_j = r_root + (R - r_root) sin(pi j/2N),
 // where the tip vortex forms and the loading changes fastest.
 //
@@ -15,6 +17,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "dustwake/case.hpp"
 
@@ -33,7 +36,8 @@ class RotorGeometry {
   const std::vector<double>& panel_r() const { return panel_r_; }  ///< panel midpoints, m
   const std::vector<double>& panel_dr() const { return panel_dr_; }  ///< panel widths, m
 
-  /// Signed angular velocity about +z, rad/s (positive for "ccw" seen from above).
+  /// Signed angular velocity about the shaft axis, rad/s (positive for "ccw" seen from above
+  /// the hub).
   double omega() const { return omega_; }
   /// +1 for ccw, -1 for cw: the sign that turns a lift-positive circulation into a vortex
   /// vector along the blade from root to tip (Kutta-Joukowski, F = rho W x Gamma).
@@ -55,6 +59,21 @@ class RotorGeometry {
   /// From time t (s) on the rotor turns at `rpm` (> 0) in its sense of rotation; the blade
   /// azimuths are continuous at t.
   void set_rpm(double t, double rpm);
+  /// From time t_ref (s) on the hub frame is `attitude` (hub frame -> case frame) at t_ref and
+  /// turns at the constant angular velocity `rate` (rad/s, case frame) after it.
+  void set_attitude(double t_ref, const Eigen::Matrix3d& attitude, const Vec3& rate);
+  Eigen::Matrix3d attitude(double t) const;  ///< hub frame -> case frame at time t
+  Vec3 attitude_rate() const { return attitude_rate_; }  ///< rad/s, case frame
+  Vec3 shaft_axis(double t) const { return attitude(t).col(2); }  ///< unit, case frame
+
+  /// The kinematics that set_rpm() and set_hub_motion() change (io/state_archive.hpp).
+  template <class Archive>
+  void transfer_state(Archive& a) {
+    a(spec_.rpm, omega_, t_hub_, t_psi_, psi_ref_, hub_ref_, hub_velocity_, t_attitude_,
+      attitude_rate_);
+    for (int i = 0; i < 9; ++i) a(attitude_ref_.data()[i]);
+    a(level_);
+  }
 
  private:
   RotorSpec spec_;
@@ -62,6 +81,11 @@ class RotorGeometry {
   // The current piece of the kinematics: hub_ref_ at t_hub_, blade 1 at psi_ref_ at t_psi_.
   double t_hub_ = 0.0, t_psi_ = 0.0, psi_ref_ = 0.0;
   Vec3 hub_ref_, hub_velocity_;
+  // The hub frame: attitude_ref_ at t_attitude_, turning at attitude_rate_ after it.
+  double t_attitude_ = 0.0;
+  Eigen::Matrix3d attitude_ref_ = Eigen::Matrix3d::Identity();
+  Vec3 attitude_rate_ = Vec3::Zero();
+  bool level_ = true;  // attitude identity and no rate: the case's kinematics, bit for bit
   std::vector<double> node_r_, panel_r_, panel_dr_;
 };
 

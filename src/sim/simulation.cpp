@@ -5,12 +5,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include <Eigen/LU>
 
 #include "dustwake/velocity_field.hpp"
 #include "field/tree_crossover.hpp"
 #include "field/vortex_segments.hpp"
+#include "io/state_archive.hpp"
 #include "rotor/lifting_line.hpp"
 #include "sim/trim_controller.hpp"
 #include "wake/marker_integrator.hpp"
@@ -79,6 +82,7 @@ struct Simulation::Impl {
     }
     for (std::size_t r = 0; r < c.rotors.size(); ++r)
       if (trim[r].target == TrimTarget::thrust) collective[r] = initial_collective(r, trim[r].value);
+    integrator.set_max_steps(c.wake.max_substeps);
     update_timing();
     loads.resize(c.rotors.size());
     revolution_sum.resize(c.rotors.size());
@@ -375,6 +379,39 @@ struct Simulation::Impl {
     ++step_count;
   }
 
+  // Everything a step changes (dustwake/state.hpp). The sizes come from the case; a state
+  // of another case is refused at its first differing size.
+  template <class Archive>
+  void transfer_state(Archive& a) {
+    std::uint64_t rotors = geometry.size();
+    a.tag("SIM1");
+    a(rotors);
+    if (rotors != geometry.size())
+      throw StateError("simulation state: it has " + std::to_string(rotors) +
+                       " rotors, this case " + std::to_string(geometry.size()));
+    for (std::size_t r = 0; r < geometry.size(); ++r) {
+      a.tag("ROTR");
+      a(*geometry[r], *wakes[r]);
+    }
+    const auto sizes = [&] { return std::make_pair(collective.size(), sections.size()); };
+    const auto before = sizes();
+    a.tag("LOAD");
+    a(collective, sections, loads, trim, revolution_sum, revolution_mean);
+    if (sizes() != before || loads.size() != geometry.size() || trim.size() != geometry.size() ||
+        revolution_sum.size() != geometry.size() || revolution_mean.size() != geometry.size())
+      throw StateError("simulation state: its per-rotor lists do not match the case's rotors");
+    for (std::size_t r = 0; r < sections.size(); ++r) {
+      bool fits = sections[r].size() == std::size_t(geometry[r]->blades());
+      for (const auto& blade : sections[r]) fits = fits && blade.size() == std::size_t(geometry[r]->panels());
+      if (!fits) throw StateError("simulation state: rotor " + std::to_string(r) + "'s sections do not fit its blades");
+    }
+    a.tag("TIME");
+    a(integrator, t, step_dt, period, step_count, steps_per_revolution, steps_in_revolution);
+    if (!std::isfinite(t) || !(step_dt > 0.0) || !std::isfinite(step_dt) || !(period > 0.0) ||
+        steps_per_revolution < 1 || steps_in_revolution < 0 || step_count < 0)
+      throw StateError("simulation state: its clock is damaged");
+  }
+
   RotorResult result(std::size_t r, const rotor::RotorLoads& l) const {
     RotorResult out;
     out.thrust_N = l.thrust_N;
@@ -402,6 +439,27 @@ double Simulation::time() const { return impl_->t; }
 double Simulation::dt() const { return impl_->step_dt; }
 long Simulation::steps() const { return impl_->step_count; }
 double Simulation::revolution_period() const { return impl_->period; }
+
+std::string Simulation::save_state(StateSave how) const {
+  io::StateWriter w;
+  w.restarts = how == StateSave::exact;
+  impl_->transfer_state(w);
+  return w.take();
+}
+
+void Simulation::load_state(const std::string& bytes) {
+  // To put back if `bytes` turn out damaged (loading it restarts the integrator, as any load).
+  const std::string before = save_state(StateSave::undisturbed);
+  try {
+    io::StateReader r(bytes.data(), bytes.size(), "simulation state");
+    impl_->transfer_state(r);
+    r.finish();
+  } catch (...) {
+    io::StateReader back(before.data(), before.size(), "simulation state");
+    impl_->transfer_state(back);
+    throw;
+  }
+}
 std::size_t Simulation::rotor_count() const { return impl_->geometry.size(); }
 
 std::vector<RotorResult> Simulation::rotor_results() const {
@@ -440,6 +498,37 @@ Vec3Array Simulation::hub_position(std::size_t rotor, double time_s) const {
 Vec3Array Simulation::hub_velocity(std::size_t rotor) const {
   const Vec3 v = impl_->geometry.at(rotor)->hub_velocity();
   return {v.x(), v.y(), v.z()};
+}
+
+void Simulation::set_hub_attitude(std::size_t rotor, double at_time_s,
+                                  const Vec3Array& roll_pitch_yaw_deg,
+                                  const Vec3Array& angular_velocity_rad_s) {
+  const double roll = roll_pitch_yaw_deg[0] * kDeg, pitch = roll_pitch_yaw_deg[1] * kDeg,
+               yaw = roll_pitch_yaw_deg[2] * kDeg;
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) *
+                             Eigen::AngleAxisd(-pitch, Vec3::UnitY()) *
+                             Eigen::AngleAxisd(roll, Vec3::UnitX())).toRotationMatrix();
+  impl_->geometry.at(rotor)->set_attitude(
+      at_time_s, r, Vec3(angular_velocity_rad_s[0], angular_velocity_rad_s[1], angular_velocity_rad_s[2]));
+}
+
+// The angles of R = Rz(yaw) Ry(-pitch) Rx(roll): R(2,0) = sin(pitch),
+// R(2,1) = cos(pitch) sin(roll), R(2,2) = cos(pitch) cos(roll), R(1,0) = sin(yaw) cos(pitch).
+Vec3Array Simulation::hub_attitude_deg(std::size_t rotor, double time_s) const {
+  const Eigen::Matrix3d r = impl_->geometry.at(rotor)->attitude(time_s);
+  const double pitch = std::asin(std::clamp(r(2, 0), -1.0, 1.0));
+  const double roll = std::atan2(r(2, 1), r(2, 2)), yaw = std::atan2(r(1, 0), r(0, 0));
+  return {roll / kDeg, pitch / kDeg, yaw / kDeg};
+}
+
+Vec3Array Simulation::hub_angular_velocity(std::size_t rotor) const {
+  const Vec3 w = impl_->geometry.at(rotor)->attitude_rate();
+  return {w.x(), w.y(), w.z()};
+}
+
+Vec3Array Simulation::shaft_axis(std::size_t rotor, double time_s) const {
+  const Vec3 a = impl_->geometry.at(rotor)->shaft_axis(time_s);
+  return {a.x(), a.y(), a.z()};
 }
 
 void Simulation::set_rpm(std::size_t rotor, double rpm) {

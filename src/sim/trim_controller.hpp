@@ -23,6 +23,10 @@ class TrimController {
   double update(double theta, double mean_thrust, double mean_induced_power);
   double last_error() const { return last_error_; }  ///< relative, of the last revolution
   int updates() const { return updates_; }
+  template <class Archive>
+  void transfer_state(Archive& a) {
+    a(target, value, analytic_slope, prev_theta_, prev_value_, last_error_, updates_);
+  }
 
  private:
   double measured(double thrust, double induced_power) const;

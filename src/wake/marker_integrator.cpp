@@ -12,6 +12,7 @@ namespace dustwake::wake {
 
 struct MarkerIntegrator::Impl {
   double rtol, atol;
+  long max_steps = 100000;
   SUNContext ctx = nullptr;
   void* mem = nullptr;
   N_Vector y = nullptr;
@@ -74,15 +75,16 @@ void MarkerIntegrator::advance(std::vector<double>& y, double t0, double t1, con
   m.rhs = &rhs;
   m.last_error.clear();
   m.load(y);
-  if (!m.mem) {
+  if (!m.mem) {  // the first advance, or the first after a save or load (restart_from)
     m.mem = ERKStepCreate(&Impl::f, t0, m.y, m.ctx);
     if (!m.mem) throw std::runtime_error("wake marker integration: ERKStepCreate failed");
     m.check(ERKStepSetErrHandlerFn(m.mem, &Impl::on_error, &m), "ERKStepSetErrHandlerFn");
     m.check(ERKStepSetUserData(m.mem, &m), "ERKStepSetUserData");
     m.check(ERKStepSStolerances(m.mem, m.rtol, m.atol), "ERKStepSStolerances");
     m.check(ERKStepSetTableNum(m.mem, ARKODE_HEUN_EULER_2_1_2), "ERKStepSetTableNum");
-    m.check(ERKStepSetMaxNumSteps(m.mem, 100000), "ERKStepSetMaxNumSteps");
-    m.check(ERKStepSetInitStep(m.mem, t1 - t0), "ERKStepSetInitStep");
+    m.check(ERKStepSetMaxNumSteps(m.mem, m.max_steps), "ERKStepSetMaxNumSteps");
+    m.check(ERKStepSetInitStep(m.mem, restart_step_ > 0.0 ? restart_step_ : t1 - t0),
+            "ERKStepSetInitStep");
   } else {
     // New length and new values (markers born and dropped): keep the last step size.
     m.check(ERKStepResize(m.mem, m.y, 1.0, t0, nullptr, nullptr), "ERKStepResize");
@@ -98,13 +100,35 @@ void MarkerIntegrator::advance(std::vector<double>& y, double t0, double t1, con
 long MarkerIntegrator::rhs_evaluations() const {
   long n = 0;
   if (impl_->mem) ERKStepGetNumRhsEvals(impl_->mem, &n);
-  return n;
+  return rhs_base_ + n;
 }
 
 long MarkerIntegrator::steps() const {
   long n = 0;
   if (impl_->mem) ERKStepGetNumSteps(impl_->mem, &n);
-  return n;
+  return steps_base_ + n;
+}
+
+double MarkerIntegrator::next_step() const {
+  if (!impl_->mem) return restart_step_;
+  realtype h = 0.0;
+  ERKStepGetCurrentStep(impl_->mem, &h);
+  return h;
+}
+
+// The counters go on from `rhs` and `steps`, and the next advance starts a new ARKODE
+// instance with the first step `step` (0: the whole advance).
+void MarkerIntegrator::restart_from(double step, long rhs, long steps) {
+  rhs_base_ = rhs;
+  steps_base_ = steps;
+  if (impl_->mem) ERKStepFree(&impl_->mem);
+  impl_->mem = nullptr;
+  restart_step_ = step;
+}
+
+void MarkerIntegrator::set_max_steps(long steps) {
+  if (steps <= 0) throw std::invalid_argument("wake marker integration: max steps must be > 0");
+  impl_->max_steps = steps;
 }
 
 }  // namespace dustwake::wake

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
+#include "dustwake/state.hpp"
 #include "wake/vortex_core.hpp"
 
 namespace dustwake::wake {
@@ -68,6 +70,30 @@ RotorWake::Row RotorWake::make_row(const BladeRelease& rel, const std::vector<Ve
   row.release = rel;
   row.birth = birth;
   return row;
+}
+
+void RotorWake::check_loaded(std::size_t blades) const {
+  const std::size_t panels = static_cast<std::size_t>(g_.panels());
+  auto fail = [](const std::string& why) { throw StateError("wake state: " + why); };
+  if (rows_.size() != blades || release_.size() != blades)
+    fail("it has " + std::to_string(rows_.size()) + " blades, the rotor " + std::to_string(blades));
+  auto valid_release = [&](const BladeRelease& r) {
+    return r.gamma.size() == panels && r.peak >= 0 && std::size_t(r.peak) < panels;
+  };
+  for (const BladeRelease& r : release_)
+    if (!valid_release(r)) fail("a blade release does not fit the rotor's panels");
+  for (const auto& blade : rows_)
+    for (const Row& row : blade) {
+      const bool sheet = row.nodes.size() == panels + 1 && row.gamma.size() == panels;
+      const bool rolled = row.nodes.size() == 2 && row.gamma.size() == 1;
+      if (!(sheet || rolled) || row.r0.size() != row.nodes.size() || !valid_release(row.release))
+        fail("a row's sizes are neither a sheet row's nor a rolled row's of this rotor");
+      for (const Vec3& p : row.nodes)
+        if (!p.allFinite()) fail("a wake marker's position is not finite");
+      for (double r0 : row.r0)
+        if (!(r0 > 0.0) || !std::isfinite(r0)) fail("a core radius is not positive and finite");
+      if (!std::isfinite(row.birth)) fail("a row's birth time is not finite");
+    }
 }
 
 void RotorWake::roll_up(Row& row) const {

@@ -40,6 +40,10 @@ struct BladeRelease {
   int peak = 0;               ///< panel of the circulation peak (in the sense of the lift)
   double root_r = 0.0, tip_r = 0.0;    ///< Betz release radii, m
   double root_r0 = 0.0, tip_r0 = 0.0;  ///< initial core radii of the rolled vortices, m
+  template <class Archive>
+  void transfer_state(Archive& a) {
+    a(gamma, peak, root_r, tip_r, root_r0, tip_r0);
+  }
 };
 
 /// The release of a blade with these sections; tip_core_r0 is the chord-based core, m.
@@ -93,6 +97,15 @@ class RotorWake {
   void append_ring0_panel(int blade, int panel, double gamma, double tau,
                           field::VortexSegments& out, bool images) const;
 
+  /// Every row and the release (io/state_archive.hpp). Loading checks the blade count and
+  /// that each row's sizes are a sheet's or a rolled row's of this rotor.
+  template <class Archive>
+  void transfer_state(Archive& a) {
+    const std::size_t blades = rows_.size();
+    a(release_, rows_);
+    if constexpr (!Archive::saving) check_loaded(blades);
+  }
+
   /// The filaments as polylines at time t, for VTK snapshots.
   std::vector<WakeFilament> filaments(double t) const;
 
@@ -104,7 +117,12 @@ class RotorWake {
     BladeRelease release;       // what the blade shed with this row (for the roll-up)
     double birth = 0.0;         // emission time, s
     bool sheet() const { return nodes.size() > 2 || gamma.size() > 1; }
+    template <class Archive>
+    void transfer_state(Archive& a) {
+      a(nodes, gamma, r0, release, birth);
+    }
   };
+  void check_loaded(std::size_t blades) const;  // throws StateError
   Row make_row(const BladeRelease& rel, const std::vector<Vec3>& nodes, double birth) const;
   void roll_up(Row& row) const;
   // Node of `older` that filament `node` of `row` continues into.

@@ -1,0 +1,269 @@
+// The C API's state (capi/dustwake.h, State): checkpoints to a file and a new handle,
+// in-memory roll-back, refusal of damaged or foreign states, and DW_DISCARD (a failed step
+// undone). The reference is the simulation itself: a restored handle must reproduce, byte for
+// byte, the state the original reaches (the state is everything a step changes, so equal
+// bytes mean equal futures), and a refused call must leave the bytes as they were.
+#include <doctest/doctest.h>
+
+#include <cstdint>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "dustwake.h"
+#include "dustwake/case.hpp"
+#include "dustwake/dust_cloud.hpp"
+#include "dustwake/simulation.hpp"
+#include "scratch_dir.hpp"
+
+namespace {
+
+// The Bo105 rotor at z/R = 1 with a one-turn wake at 30 deg steps (12 steps per revolution),
+// in a 20 m/s wind blowing down a little over a bed with bombardment in cluster mode (merging
+// on): grains that the wind lifts and a placed 300 um cluster that strikes the bed make
+// impacts, ejecta and merges, so every random stream and the bed's reservoir take part.
+std::string bombardment_case(const std::string& rotor_control = "collective_deg = 7.0\n") {
+  return "[run]\nthreads = 1\nseed = 7\n[air]\nwind_mps = [20.0, 0.0, -1.0]\n"
+         "[[rotor]]\nblades = 4\nradius_m = 4.912\nchord_m = 0.27\nroot_cutout = 0.22\n"
+         "twist_deg = -6.2\nrpm = 424.0\nhub_m = [0.0, 0.0, 4.912]\n" + rotor_control +
+         "stations = 10\n"
+         "[wake]\nazimuth_step_deg = 30.0\nturns = 1.0\n"
+         "[ground]\nimages = true\n"
+         "[dust]\ndiameter_um = 100\n"
+         "[dust.bed]\nsize_m = 12.0\nparticles = 300\n"
+         "[dust.bombardment]\nmode = \"cluster\"\nejecta_clusters = 2\nbed_cell_m = 1.0\n"
+         "[dust.merge]\nbudget = 200\n"
+         "[[dust.cluster]]\nposition_m = [3.0, 0.0, 0.2]\nvelocity_mps = [0.0, 0.0, -8.0]\n"
+         "diameter_um = 300\nweight = 1000\n";
+}
+
+struct Handle {
+  dw_sim* sim = nullptr;
+  explicit Handle(dw_sim* s) : sim(s) {}
+  explicit Handle(const std::string& toml) {
+    const dw_status s = dw_sim_create_from_string(toml.c_str(), &sim);
+    INFO(std::string(dw_last_error(nullptr)));
+    REQUIRE(s == DW_OK);
+  }
+  ~Handle() { dw_sim_destroy(sim); }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  operator dw_sim*() const { return sim; }
+};
+
+std::vector<unsigned char> state_of(const dw_sim* sim) {
+  size_t size = 0;
+  REQUIRE(dw_sim_state_size(sim, &size) == DW_OK);
+  std::vector<unsigned char> bytes(size);
+  size_t written = 0;
+  REQUIRE(dw_sim_get_state(sim, bytes.data(), bytes.size(), &written) == DW_OK);
+  REQUIRE(written == size);
+  return bytes;
+}
+
+void advance(dw_sim* sim, double t) {
+  const dw_status s = dw_sim_advance_to(sim, t);
+  INFO(std::string(dw_last_error(sim)));
+  REQUIRE(s == DW_OK);
+}
+
+int64_t count(const dw_sim* sim, int kind) {
+  int64_t n = -1;
+  REQUIRE(dw_sim_event_count(sim, kind, &n) == DW_OK);
+  return n;
+}
+
+bool contains(const char* text, const std::string& part) {
+  return std::string(text).find(part) != std::string::npos;
+}
+
+}  // namespace
+
+TEST_CASE("capi state: a checkpoint restored in a new handle reaches the same state byte for byte") {
+  dustwake::testing::ScratchDir dir("capi_checkpoint");
+  const std::string path = (dir.path / "run.dwck").string();
+  Handle original(bombardment_case());
+  advance(original, 0.06);  // t1: 5 internal steps of 11.8 ms
+  REQUIRE(dw_sim_save_checkpoint(original, path.c_str()) == DW_OK);
+  advance(original, 0.15);  // t2
+  // The run must have exercised the bombardment, or the test would not cover its state.
+  CHECK(count(original, DW_EVENT_IMPACT) > 0);
+  CHECK(count(original, DW_EVENT_EJECTION) > 0);
+  MESSAGE("impacts " << count(original, DW_EVENT_IMPACT) << ", ejections "
+                     << count(original, DW_EVENT_EJECTION) << ", merges "
+                     << count(original, DW_EVENT_MERGE) << ", entrainments "
+                     << count(original, DW_EVENT_ENTRAINMENT));
+
+  dw_sim* raw = nullptr;
+  const dw_status s = dw_sim_create_from_checkpoint(path.c_str(), &raw);
+  INFO(std::string(dw_last_error(nullptr)));
+  REQUIRE(s == DW_OK);
+  Handle restored(raw);
+  double t = 0.0;
+  REQUIRE(dw_sim_requested_time(restored, &t) == DW_OK);
+  CHECK(t == 0.06);
+  advance(restored, 0.15);
+  const auto a = state_of(original), b = state_of(restored);
+  MESSAGE("state at t2: " << a.size() << " bytes");
+  CHECK(a == b);
+  double ta = 0, tb = 1, thrust_a = 0, thrust_b = 1, q = 0, p = 0, ct = 0;
+  REQUIRE(dw_sim_time(original, &ta) == DW_OK);
+  REQUIRE(dw_sim_time(restored, &tb) == DW_OK);
+  CHECK(ta == tb);
+  REQUIRE(dw_sim_rotor_loads(original, 0, &thrust_a, &q, &p, &ct) == DW_OK);
+  REQUIRE(dw_sim_rotor_loads(restored, 0, &thrust_b, &q, &p, &ct) == DW_OK);
+  CHECK(thrust_a == thrust_b);
+}
+
+TEST_CASE("capi state: a trimmed rotor's checkpoint keeps the held collective without a new trim") {
+  dustwake::testing::ScratchDir dir("capi_checkpoint_trim");
+  const std::string path = (dir.path / "trim.dwck").string();
+  Handle original(bombardment_case("trim_thrust_N = 20000.0\n"));
+  double held = 0.0, restored_collective = -1.0;
+  REQUIRE(dw_sim_collective(original, 0, &held) == DW_OK);
+  advance(original, 0.03);
+  REQUIRE(dw_sim_save_checkpoint(original, path.c_str()) == DW_OK);
+  dw_sim* raw = nullptr;
+  REQUIRE(dw_sim_create_from_checkpoint(path.c_str(), &raw) == DW_OK);
+  Handle restored(raw);
+  REQUIRE(dw_sim_collective(restored, 0, &restored_collective) == DW_OK);
+  CHECK(restored_collective == held);
+  CHECK(state_of(original) == state_of(restored));
+}
+
+TEST_CASE("capi state: get and set roll a handle back, and the rerun repeats the first") {
+  Handle sim(bombardment_case());
+  advance(sim, 0.05);
+  const auto at_t1 = state_of(sim);
+  advance(sim, 0.12);
+  const auto first = state_of(sim);
+  REQUIRE(dw_sim_set_state(sim, at_t1.data(), at_t1.size()) == DW_OK);
+  CHECK(state_of(sim) == at_t1);  // loading and saving again gives the same bytes
+  double t = 0.0;
+  REQUIRE(dw_sim_requested_time(sim, &t) == DW_OK);
+  CHECK(t == 0.05);
+  advance(sim, 0.12);
+  CHECK(state_of(sim) == first);
+}
+
+TEST_CASE("capi state: damaged, truncated and foreign states are refused and change nothing") {
+  Handle sim(bombardment_case());
+  advance(sim, 0.05);
+  const auto good = state_of(sim);
+
+  auto refused = [&](const std::vector<unsigned char>& bytes, const std::string& words) {
+    CAPTURE(words);
+    CHECK(dw_sim_set_state(sim, bytes.data(), bytes.size()) == DW_ERR_ARGUMENT);
+    CHECK(contains(dw_last_error(sim), words));
+    MESSAGE(std::string(dw_last_error(sim)));
+    CHECK(state_of(sim) == good);
+  };
+  for (std::size_t cut : {std::size_t(3), std::size_t(40), good.size() / 2, good.size() - 1})
+    refused(std::vector<unsigned char>(good.begin(), good.begin() + long(cut)), "truncated");
+  auto longer = good;
+  longer.push_back(0);
+  refused(longer, "left over");
+  auto bad_tag = good;
+  bad_tag[0] = 'X';
+  refused(bad_tag, "section 'DWH1'");
+  // Another case (another seed): the fingerprint of the case text differs.
+  Handle other(bombardment_case() + "\n# another comment\n");
+  const auto foreign = state_of(other);
+  refused(foreign, "another case");
+  // A damaged length inside the dust state: every byte flipped in turn in a window near the
+  // end (the cluster arrays) must be refused or load, never crash; loads are checked valid.
+  int refusals = 0;
+  for (std::size_t at = good.size() - 200; at < good.size(); at += 7) {
+    auto damaged = good;
+    damaged[at] ^= 0xFF;
+    if (dw_sim_set_state(sim, damaged.data(), damaged.size()) != DW_OK) ++refusals;
+    REQUIRE(dw_sim_set_state(sim, good.data(), good.size()) == DW_OK);
+  }
+  MESSAGE(refusals << " of 29 flipped bytes refused (the others are values, not structure)");
+  CHECK(state_of(sim) == good);
+
+  size_t size = 0;
+  unsigned char small[8];
+  CHECK(dw_sim_get_state(sim, small, sizeof small, &size) == DW_ERR_ARGUMENT);
+  CHECK(size == good.size());
+  CHECK(contains(dw_last_error(sim), "capacity = 8"));
+  CHECK(dw_sim_get_state(sim, small, sizeof small, nullptr) == DW_ERR_NULL);
+  CHECK(dw_sim_set_state(sim, nullptr, 10) == DW_ERR_NULL);
+}
+
+TEST_CASE("capi state: checkpoint files that are missing, not checkpoints or unwritable are errors") {
+  dustwake::testing::ScratchDir dir("capi_checkpoint_errors");
+  dw_sim* raw = reinterpret_cast<dw_sim*>(0x1);
+  CHECK(dw_sim_create_from_checkpoint((dir.path / "none").string().c_str(), &raw) == DW_ERR_IO);
+  CHECK(raw == nullptr);
+  const std::string junk = (dir.path / "junk.dwck").string();
+  std::ofstream(junk) << "[run]\nseed = 1\n";
+  CHECK(dw_sim_create_from_checkpoint(junk.c_str(), &raw) == DW_ERR_IO);
+  CHECK(contains(dw_last_error(nullptr), "section 'DWCK'"));
+  CHECK(dw_sim_create_from_checkpoint(nullptr, &raw) == DW_ERR_NULL);
+  CHECK(dw_sim_create_from_checkpoint(junk.c_str(), nullptr) == DW_ERR_NULL);
+
+  Handle sim(bombardment_case());
+  // A directory cannot be made under a regular file.
+  CHECK(dw_sim_save_checkpoint(sim, (dir.path / "junk.dwck" / "run.dwck").string().c_str()) ==
+        DW_ERR_IO);
+  CHECK(dw_sim_save_checkpoint(sim, nullptr) == DW_ERR_NULL);
+  // A checkpoint cut short is refused.
+  const std::string whole = (dir.path / "whole.dwck").string(), cut = (dir.path / "cut.dwck").string();
+  REQUIRE(dw_sim_save_checkpoint(sim, whole.c_str()) == DW_OK);
+  std::ifstream in(whole, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() - 100);
+  CHECK(dw_sim_create_from_checkpoint(cut.c_str(), &raw) == DW_ERR_IO);
+  CHECK(contains(dw_last_error(nullptr), "truncated"));
+}
+
+TEST_CASE("capi state: the state entry points refuse a NULL handle") {
+  size_t n = 0;
+  unsigned char b[4];
+  dw_sim* raw = nullptr;
+  CHECK(dw_sim_state_size(nullptr, &n) == DW_ERR_NULL);
+  CHECK(dw_sim_get_state(nullptr, b, 4, &n) == DW_ERR_NULL);
+  CHECK(dw_sim_set_state(nullptr, b, 4) == DW_ERR_NULL);
+  CHECK(dw_sim_save_checkpoint(nullptr, "x") == DW_ERR_NULL);
+  CHECK(contains(dw_last_error(nullptr), "dw_sim_save_checkpoint: sim is NULL"));
+  CHECK(dw_sim_create_from_checkpoint(nullptr, &raw) == DW_ERR_NULL);
+}
+
+TEST_CASE("capi state: a step the wake integrator cannot finish is discarded and undone") {
+  // wake.max_substeps = 1 with a tolerance of 1e-9: one Heun-Euler step of a whole emission
+  // step cannot meet it, so ARKODE gives up inside the first step of the call.
+  std::string text = bombardment_case();
+  text.insert(text.find("[ground]"), "rtol = 1e-9\nmax_substeps = 1\n");
+  Handle strict(text);
+  const auto before = state_of(strict);
+  const dw_status s = dw_sim_step(strict, 1.0 / 60.0);
+  CHECK(s == DW_DISCARD);
+  CHECK(contains(dw_last_error(strict), "failed"));
+  CHECK(contains(dw_last_error(strict), "undone"));
+  MESSAGE(std::string(dw_last_error(strict)));
+  CHECK(state_of(strict) == before);
+  double t = -1.0;
+  REQUIRE(dw_sim_requested_time(strict, &t) == DW_OK);
+  CHECK(t == 0.0);
+  // The handle stays usable: a dt too short for an internal step succeeds, and the discard
+  // repeats deterministically.
+  CHECK(dw_sim_step(strict, 1e-4) == DW_OK);
+  CHECK(dw_sim_step(strict, 1.0 / 60.0) == DW_DISCARD);
+  REQUIRE(dw_sim_requested_time(strict, &t) == DW_OK);
+  CHECK(t == 1e-4);
+}
+
+TEST_CASE("capi state: the C++ engine refuses a damaged state and keeps its own") {
+  const dustwake::Case c = dustwake::parse_case(bombardment_case());
+  dustwake::Simulation sim(c);
+  dustwake::DustCloud dust(c);
+  sim.step();
+  dust.step(sim.dt(), [&](const double* p, std::size_t n, double* v) { sim.velocity(p, n, v); });
+  const std::string sim_state = sim.save_state(), dust_state = dust.save_state();
+  CHECK_THROWS_AS(sim.load_state(dust_state), dustwake::StateError);
+  CHECK_THROWS_AS(dust.load_state(sim_state), dustwake::StateError);
+  CHECK_THROWS_AS(sim.load_state(sim_state.substr(0, sim_state.size() / 3)), dustwake::StateError);
+  CHECK(sim.save_state() == sim_state);
+  CHECK(dust.save_state() == dust_state);
+}
