@@ -1,4 +1,5 @@
-// Tests of the output layer (src/io/): JSON, CSV, VTP, atomic file writes, progress.
+// Tests of the output layer (src/io/): JSON, CSV, VTP, atomic file writes, progress, the
+// SPEC 8.2 table (spec_8_2.md).
 #include <doctest/doctest.h>
 
 #include "scratch_dir.hpp"
@@ -21,6 +22,7 @@
 #include "io/csv_writer.hpp"
 #include "io/json_writer.hpp"
 #include "io/progress.hpp"
+#include "io/spec_table.hpp"
 #include "io/vtp_writer.hpp"
 
 namespace fs = std::filesystem;
@@ -488,4 +490,92 @@ TEST_CASE("Progress: an unfinished terminal line is ended on destruction") {
   CHECK(os.str().back() == '\n');
   CHECK_THROWS_AS(Progress(os, false, 0.0), std::invalid_argument);
   CHECK_THROWS_AS(Progress(os, false, std::nan("")), std::invalid_argument);
+}
+
+namespace {
+
+/// A dust result of classes `diameters_um` whose history (every 0.5 s up to end_s) holds, per
+/// class, the constant mobilised fraction `fraction[k]` and mean height `height[k]`: the
+/// statements' numbers are then known without a simulation.
+dustwake::DustResult synthetic_dust(const std::vector<double>& diameters_um,
+                                    const std::vector<double>& fraction,
+                                    const std::vector<double>& height, double end_s) {
+  dustwake::DustResult d;
+  d.history.columns = {"t_s"};
+  for (std::size_t k = 0; k < diameters_um.size(); ++k) {
+    dustwake::DustClassResult c;
+    c.size_class.diameter_m = diameters_um[k] * 1e-6;
+    d.classes.push_back(c);
+    for (const char* col : {"_mobilised_fraction", "_ever_mobilised_fraction", "_mean_height_m"})
+      d.history.columns.push_back("class" + std::to_string(k) + col);
+  }
+  for (double t = 0.5; t <= end_s + 1e-9; t += 0.5) {
+    std::vector<double> row{t};
+    for (std::size_t k = 0; k < diameters_um.size(); ++k)
+      row.insert(row.end(), {fraction[k], fraction[k], height[k]});
+    d.history.rows.push_back(row);
+  }
+  return d;
+}
+
+const SpecStatement& row_starting(const std::vector<SpecStatement>& rows, const std::string& s) {
+  for (const SpecStatement& r : rows)
+    if (r.statement.rfind(s, 0) == 0) return r;
+  FAIL("no statement starts with " << s);
+  return rows.front();
+}
+
+}  // namespace
+
+TEST_CASE("spec table: a run shorter than a statement's time says so, n/a, never nan or miss") {
+  dustwake::Case c;
+  c.source = "synthetic";
+  c.rotors.emplace_back();  // the Bo105's R = 4.912 m
+  // 1, 10, 50, 100 um; the run ends at 2 s: the 2 s rows are judged, the 3 s ones cannot be.
+  dustwake::DustResult d =
+      synthetic_dust({1, 10, 50, 100}, {0.0, 0.2, 0.4, 0.5}, {0.0, 3.5, 1.2, 0.4}, 2.0);
+  d.classes[1].final.closest_lift_off_m = 0.3 * 4.912;
+  const auto rows = direct_entrainment_statements(c, d);
+  const std::string md = spec_table_markdown(c, rows);
+  CHECK(md.find("nan") == std::string::npos);
+  CHECK(md.find("| miss |") == std::string::npos);
+  for (const char* s : {"1 um:", "10 um: lifted", "Larger particles stay lower",
+                        "100 um: the largest mobilised fraction (moving now) at 3 s",
+                        "100 um: the largest mobilised fraction (lifted at least once) at 3 s"}) {
+    const SpecStatement& r = row_starting(rows, s);
+    CHECK_MESSAGE(r.ours == "run shorter than 3 s", s);
+    CHECK_MESSAGE(r.verdict == "n/a", s);
+  }
+  // At 2 s, reached: 100 um (50%) beats 50 um (40%).
+  const SpecStatement& at2 = row_starting(rows, "100 um: the largest mobilised fraction (moving now) at 2 s");
+  CHECK(at2.ours == "100 um (50.00%)");
+  CHECK(at2.verdict == "pass");
+}
+
+TEST_CASE("spec table: the same statements judged once the run reaches 3 s") {
+  dustwake::Case c;
+  c.source = "synthetic";
+  c.rotors.emplace_back();
+  dustwake::DustResult d =
+      synthetic_dust({1, 10, 50, 100}, {0.0, 0.2, 0.4, 0.5}, {0.0, 3.5, 1.2, 0.4}, 3.0);
+  d.classes[1].final.closest_lift_off_m = 0.3 * 4.912;  // r/R = 0.3, outside 0.25
+  auto rows = direct_entrainment_statements(c, d);
+  CHECK(row_starting(rows, "1 um:").ours == "0.00%, 0.00%");
+  CHECK(row_starting(rows, "1 um:").verdict == "pass");
+  CHECK(row_starting(rows, "10 um: lifted").ours ==
+        "20.00% mobilised; closest lift-off at r/R = 0.3");
+  CHECK(row_starting(rows, "10 um: lifted").verdict == "pass");
+  CHECK(row_starting(rows, "Larger particles stay lower").ours ==
+        "10 um: 3.5 m, 50 um: 1.2 m, 100 um: 0.4 m");
+  CHECK(row_starting(rows, "Larger particles stay lower").verdict == "pass");
+  // 50 um below 100 um: heights no longer fall with diameter; 10 um lifted under the hub.
+  d = synthetic_dust({1, 10, 50, 100}, {0.0, 0.2, 0.4, 0.5}, {0.0, 3.5, 0.3, 0.4}, 3.0);
+  d.classes[1].final.closest_lift_off_m = 0.1 * 4.912;
+  rows = direct_entrainment_statements(c, d);
+  CHECK(row_starting(rows, "Larger particles stay lower").verdict == "miss");
+  CHECK(row_starting(rows, "10 um: lifted").verdict == "miss");
+  // Without a rotor there is no hub to be under: n/a, as the report's judge has it.
+  c.rotors.clear();
+  rows = direct_entrainment_statements(c, d);
+  CHECK(row_starting(rows, "10 um: lifted").verdict == "n/a");
 }

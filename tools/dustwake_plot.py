@@ -734,8 +734,11 @@ class Judge:
             for t in (2.0, 3.0):
                 what = "100 um: the largest mobilised fraction (%s) at %g s" % (meaning, t)
                 fs = [self.history(k, column, t) for k in range(len(self.classes))]
-                if self.cls(100) < 0 or len(fs) < 2 or not all(math.isfinite(f) for f in fs):
+                if self.cls(100) < 0 or len(fs) < 2:
                     rows.append(na(S, what, "100 um"))
+                    continue
+                if not all(math.isfinite(f) for f in fs):  # as src/io/spec_table.cpp says it
+                    rows.append((S, what, "100 um", "run shorter than %g s" % t, "n/a"))
                     continue
                 best = max(range(len(fs)), key=lambda j: fs[j])
                 rows.append((S, what, "100 um", "%g um (%s)" % (

@@ -87,6 +87,14 @@ class Judge {
 
 const char* verdict(bool ok) { return ok ? "pass" : "miss"; }
 
+/// The "dustwake" cell of a statement about time t that a shorter run cannot judge (its
+/// verdict is "n/a", not "miss": nothing was measured to disagree with the paper).
+std::string shorter_than(double t) {
+  char b[48];
+  std::snprintf(b, sizeof b, "run shorter than %g s", t);
+  return b;
+}
+
 }  // namespace
 
 std::vector<SpecStatement> direct_entrainment_statements(const Case& c, const DustResult& d) {
@@ -102,21 +110,28 @@ std::vector<SpecStatement> direct_entrainment_statements(const Case& c, const Du
     const double f3 = j.history(k, "mobilised_fraction", 3.0);
     const bool have = std::isfinite(f2) && std::isfinite(f3);
     rows.push_back({"1 um: nothing mobilised at 2 s and 3 s", "0",
-                    have ? percent(f2) + ", " + percent(f3) : "run shorter than 3 s",
+                    have ? percent(f2) + ", " + percent(f3) : shorter_than(3.0),
                     have ? verdict(f2 == 0.0 && f3 == 0.0) : "n/a"});
   } else {
     na("1 um: nothing mobilised at 2 s and 3 s", "0");
   }
-  if (const int k = j.cls(10); k >= 0) {
+  if (const int k = j.cls(10); k >= 0 && std::isfinite(j.radius())) {
+    const char* what = "10 um: lifted and suspended, except under the hub (none within 0.25 R)";
     const double f3 = j.history(k, "mobilised_fraction", 3.0);
-    const double closest = d.classes[std::size_t(k)].final.closest_lift_off_m;
-    const double rmin = closest >= 0.0 ? closest / j.radius() : NAN;
-    std::ostringstream ours;
-    ours << percent(f3) << " mobilised; closest lift-off at r/R = " << rmin;
-    rows.push_back({"10 um: lifted and suspended, except under the hub (none within 0.25 R)",
-                    "lifted; none under the hub", ours.str(),
-                    verdict(f3 > 0.0 && rmin > 0.25)});
+    if (!std::isfinite(f3)) {
+      // The run ended before 3 s: not a miss, the statement cannot be judged (as the report's
+      // own judge, tools/dustwake_plot.py, says it).
+      rows.push_back({what, "lifted; none under the hub", shorter_than(3.0), "n/a"});
+    } else {
+      const double closest = d.classes[std::size_t(k)].final.closest_lift_off_m;
+      const double rmin = closest >= 0.0 ? closest / j.radius() : NAN;
+      std::ostringstream ours;
+      ours << percent(f3) << " mobilised; closest lift-off at r/R = " << rmin;
+      rows.push_back({what, "lifted; none under the hub", ours.str(),
+                      verdict(f3 > 0.0 && rmin > 0.25)});
+    }
   } else {
+    // No 10 um class, or no rotor: "under the hub" has no hub to be under.
     na("10 um: lifted and suspended, except under the hub (none within 0.25 R)",
        "lifted; none under the hub");
   }
@@ -138,8 +153,12 @@ std::vector<SpecStatement> direct_entrainment_statements(const Case& c, const Du
       }
       const std::string what = std::string("100 um: the largest mobilised fraction (") +
                                meaning + ") at " + number(t, "s");
-      if (j.cls(100) < 0 || !complete || d.classes.size() < 2) {
+      if (j.cls(100) < 0 || d.classes.size() < 2) {
         na(what, "100 um");
+        continue;
+      }
+      if (!complete) {  // the classes are there, the run ended before t
+        rows.push_back({what, "100 um", shorter_than(t), "n/a"});
         continue;
       }
       rows.push_back({what, "100 um",
@@ -182,20 +201,22 @@ std::vector<SpecStatement> direct_entrainment_statements(const Case& c, const Du
   // Heights at 3 s (Figs. 17, 18).
   {
     std::ostringstream ours;
-    bool falling = true, any = false;
+    bool falling = true, any = false, reached = true;
     double previous = INFINITY;
     for (double um : {10.0, 50.0, 100.0, 500.0, 1000.0}) {
       const int k = j.cls(um);
       if (k < 0) continue;
       const double h = j.history(k, "mean_height_m", 3.0);
       ours << (any ? ", " : "") << um << " um: " << number(h, "m");
+      reached = reached && std::isfinite(h);
       falling = falling && h < previous;
       previous = h;
       any = true;
     }
-    if (any) rows.push_back({"Larger particles stay lower (mean height of the mobilised at 3 s "
-                             "falls with diameter from 10 um up)",
-                             "falls", ours.str(), verdict(falling)});
+    const char* what = "Larger particles stay lower (mean height of the mobilised at 3 s falls "
+                       "with diameter from 10 um up)";
+    if (any && !reached) rows.push_back({what, "falls", shorter_than(3.0), "n/a"});
+    else if (any) rows.push_back({what, "falls", ours.str(), verdict(falling)});
     else na("Larger particles stay lower at 3 s", "falls");
   }
   struct Band {

@@ -2,7 +2,8 @@
 //
 // Each row is one statement of SPEC 8.2 about mobilisation, heights or speeds, the paper's
 // value, ours, and whether ours agrees ("pass"), disagrees ("miss") or cannot be judged from
-// this run ("n/a": a diameter or an output time the statement needs is not in the run).
+// this run ("n/a": a diameter or an output time the statement needs is not in the run, or the
+// run ended before the time the statement is about: "run shorter than 3 s").
 #pragma once
 
 #include <string>

@@ -199,12 +199,24 @@ def check_report(path, with_spec_md):
         check(mark in page, "no '%s' verdict in the table" % mark)
 
 
+def table_rows(path):
+    """(statement, dustwake, verdict) of every row of the report's SPEC 8.2 table."""
+    import html
+    import re
+    with open(path) as f:
+        page = f.read()
+    rows = re.findall(r"<tr><td>[^<]*</td><td>([^<]*)</td><td>[^<]*</td><td>([^<]*)</td>"
+                      r"<td class=\"(pass|miss|na)\">", page)
+    return [(html.unescape(a), html.unescape(b), v) for a, b, v in rows]
+
+
 def test_report(binary, work):
     d = copy_run(work, "report")
     rc, text = run([binary, "report", d])
     print(text)
     check(rc == 0, "dustwake report exited %d" % rc)
     check_report(os.path.join(d, "report.html"), True)
+    from_cpp = table_rows(os.path.join(d, "report.html"))
     # Without spec_8_2.md the table is built from summary.json (and dust_history.csv).
     os.remove(os.path.join(d, "spec_8_2.md"))
     out = os.path.join(work, "two_runs.html")
@@ -214,6 +226,20 @@ def test_report(binary, work):
     rc, _ = run([binary, "report", d, "--out", out])
     check(rc == 0, "dustwake report exited %d" % rc)
     check_report(out, False)
+    # The 0.3 s run is shorter than the 2 s and 3 s the direct-entrainment statements are
+    # about: the C++ table (spec_8_2.md) and the report's own judge must say so alike, n/a
+    # with "run shorter than ...", never a nan or a miss.
+    from_py = table_rows(out)
+    check(len(from_cpp) == len(from_py) > 0, "%d rows from spec_8_2.md, %d from the report's "
+          "judge" % (len(from_cpp), len(from_py)))
+    differ = [(a, b) for a, b in zip(from_cpp, from_py) if a != b]
+    check(not differ, "spec_8_2.md and the report's judge disagree: %r" % differ[:3])
+    short = [r for r in from_cpp if r[1].startswith("run shorter than")]
+    # 100 um largest at 2 s and 3 s (two definitions each), larger particles stay lower
+    check(len(short) == 5 and all(r[2] == "na" for r in short),
+          "rows of a run shorter than their time: %r" % short)
+    for statement, ours, v in from_cpp:
+        check("nan" not in ours, "a nan in the table: %s | %s" % (statement, ours))
 
 
 def test_no_rotor(binary, work):
