@@ -547,7 +547,8 @@ TEST_CASE("spec table: a run shorter than a statement's time says so, n/a, never
     CHECK_MESSAGE(r.verdict == "n/a", s);
   }
   // At 2 s, reached: 100 um (50%) beats 50 um (40%).
-  const SpecStatement& at2 = row_starting(rows, "100 um: the largest mobilised fraction (moving now) at 2 s");
+  const SpecStatement& at2 =
+      row_starting(rows, "100 um: the largest mobilised fraction (moving now) at 2 s");
   CHECK(at2.ours == "100 um (50.00%)");
   CHECK(at2.verdict == "pass");
 }
