@@ -15,8 +15,11 @@ reference cases, the SPEC 8.2 statements with this run's values. `check` exits 0
 matplotlib can be imported.
 
 Every figure is FIGURE_SIZE_PX (800 x 600 pixels) except the pilot's views, PILOT_SIZE_PX
-(1000 x 500). Needs Python 3 with matplotlib and numpy (Debian: apt-get install
-python3-matplotlib).
+(1000 x 500). Beside the figures `plot` writes figures.json (SIDECAR): for each figure and each
+of its plots the x and y range of the data actually drawn, read back from the plot's artists
+(reference lines such as the ground, the disk edge or Eq. 1 left out), so that a test can
+compare what was plotted with the run's own files. Needs Python 3 with matplotlib and numpy
+(Debian: apt-get install python3-matplotlib).
 
 Exit status: 0 success, 1 failure while plotting, 2 bad input (a missing run directory, an
 unreadable or malformed file), 3 matplotlib missing.
@@ -39,6 +42,10 @@ INSTALL_HINT = "apt-get install python3-matplotlib"
 DPI = 100
 FIGURE_SIZE_PX = (800, 600)
 PILOT_SIZE_PX = (1000, 500)
+SIDECAR, SIDECAR_FORMAT = "figures.json", "dustwake figures 1"
+# gid of the artists that are not the run's data (the ground line, the rotor disk edge, the
+# horizon, Eq. 1, a zero line): left out of the data extents in figures.json.
+REFERENCE = "reference"
 
 # ClusterStore's enums (include/dustwake/cluster_store.hpp).
 STATE_BOUNDARY_LAYER, STATE_AIRBORNE = 1, 2
@@ -199,6 +206,77 @@ def time_tag(t):
 
 # ----------------------------------------------------------------------------- figures
 
+def data_extent(ax):
+    """The x and y range of the data drawn in one plot, from its artists' own data (not the
+    axis limits, which carry margins and the padding some figures add), leaving out the
+    artists marked REFERENCE: {"xlabel", "ylabel", "x": [lo, hi] or None, "y": ...,
+    "points": finite points of the lines and scatters, "values": [lo, hi] of an image}."""
+    import numpy as np
+    from matplotlib.collections import Collection, LineCollection, PathCollection
+    from matplotlib.image import AxesImage
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import StepPatch
+    from matplotlib.path import Path
+    xy, points, values = [], 0, []
+    for a in ax.get_children():
+        if a.get_gid() == REFERENCE:
+            continue
+        if isinstance(a, Line2D):
+            d = np.asarray(a.get_xydata(), dtype=float).reshape(-1, 2)
+            d = d[np.isfinite(d).all(axis=1)]
+            points += len(d)
+            xy.append(d)
+        elif isinstance(a, PathCollection) and a.get_transform() is not ax.transData:
+            # A scatter: its marker path is in points, drawn at offsets in data coordinates.
+            d = np.asarray(a.get_offsets(), dtype=float).reshape(-1, 2)
+            d = d[np.isfinite(d).all(axis=1)]
+            points += len(d)
+            xy.append(d)
+        elif isinstance(a, LineCollection):
+            segs = [np.asarray(g, dtype=float).reshape(-1, 2) for g in a.get_segments()]
+            xy.extend(segs)
+        elif isinstance(a, Collection):
+            # Filled contours (matplotlib < 3.8: one collection per level): the vertices of
+            # their paths, in data coordinates.
+            for path in a.get_paths():
+                v = np.asarray(path.vertices, dtype=float).reshape(-1, 2)
+                if path.codes is not None:  # a CLOSEPOLY vertex is not drawn (may be 0, 0)
+                    v = v[np.asarray(path.codes) != Path.CLOSEPOLY]
+                xy.append(v)
+        elif isinstance(a, StepPatch):
+            vals, edges, _ = a.get_data()
+            e = np.asarray(edges, dtype=float)
+            v = np.asarray(vals, dtype=float)
+            xy.append(np.column_stack([e[:len(v)], v]))
+            xy.append(np.column_stack([e[1:], v]))
+        elif isinstance(a, AxesImage):
+            x0, x1, y0, y1 = a.get_extent()
+            xy.append(np.array([[x0, y0], [x1, y1]], dtype=float))
+            arr = np.ma.masked_invalid(np.asarray(a.get_array(), dtype=float))
+            if arr.count():
+                values.append((float(arr.min()), float(arr.max())))
+    d = np.vstack(xy) if xy else np.zeros((0, 2))
+    d = d[np.isfinite(d).all(axis=1)]
+    rng = lambda c: [float(d[:, c].min()), float(d[:, c].max())] if len(d) else None
+    out = {"xlabel": ax.get_xlabel(), "ylabel": ax.get_ylabel(), "x": rng(0), "y": rng(1),
+           "points": points}
+    if values:
+        out["values"] = [min(v[0] for v in values), max(v[1] for v in values)]
+    return out
+
+
+def write_sidecar(path, extents):
+    """figures.json: what each figure of this plotting drew (data_extent), atomically."""
+    tmp = path + ".tmp"
+    try:
+        with open(tmp, "w") as f:
+            json.dump({"format": SIDECAR_FORMAT, "figures": extents}, f, indent=1)
+            f.write("\n")
+        os.replace(tmp, path)
+    except OSError as e:
+        raise InputError("cannot write %s: %s" % (path, e.strerror or e))
+
+
 class Plotter:
     def __init__(self, run, out_dir):
         import matplotlib.pyplot as plt
@@ -206,9 +284,12 @@ class Plotter:
         self.plt, self.np = plt, np
         self.run, self.out = run, out_dir
         self.made, self.skipped = [], []
+        self.extents = []  # figures.json's entries, in the order the figures are made
+        self.plots = {}    # figure -> its plots (not its colorbars), for the extents
 
     def figure(self, size=FIGURE_SIZE_PX, rows=1, cols=1):
         fig, ax = self.plt.subplots(rows, cols, figsize=(size[0] / DPI, size[1] / DPI), dpi=DPI)
+        self.plots[fig] = list(self.np.atleast_1d(ax).flat)
         return fig, ax
 
     def save(self, fig, name, title):
@@ -217,6 +298,9 @@ class Plotter:
         fig.tight_layout()
         path = os.path.join(self.out, name)
         fig.savefig(path, dpi=DPI)
+        w, h = fig.canvas.get_width_height()
+        self.extents.append({"file": name, "title": title, "size_px": [w, h],
+                             "plots": [data_extent(ax) for ax in self.plots.pop(fig)]})
         self.plt.close(fig)
         self.made.append((name, title))
 
@@ -261,7 +345,8 @@ class Plotter:
                 ax.set_ylim(min(pts[:, b].min(), 0.0) - 0.5, pts[:, b].max() + 0.5)
             if b == 2:
                 # Not to scale: a wake spread along the ground is far wider than high.
-                ax.axhline(0.0, color="saddlebrown", lw=1.5, label="ground z = 0")
+                ax.axhline(0.0, color="saddlebrown", lw=1.5, label="ground z = 0",
+                           gid=REFERENCE)
                 ax.legend(loc="upper right")
             else:
                 ax.set_aspect("equal", adjustable="datalim")
@@ -298,7 +383,7 @@ class Plotter:
             cx, cy = x.mean(), y.mean()
             t = np.linspace(0, 2 * np.pi, 200)
             ax.plot(cx + radius * np.cos(t), cy + radius * np.sin(t), "w--", lw=1,
-                    label="rotor disk edge")
+                    label="rotor disk edge", gid=REFERENCE)
             ax.legend(loc="upper right")
         ax.set_aspect("equal")
         ax.set_xlabel("x (m)")
@@ -334,7 +419,7 @@ class Plotter:
         ax.plot(z, [p["thrust_ratio_constant_collective"] for p in points], "s--",
                 label="dustwake, constant collective")
         zz = np.linspace(max(0.3, min(z + [0.5]) * 0.9), max(z + [2.0]) * 1.05, 200)
-        ax.plot(zz, 1.0 / (1.0 - (1.0 / (4.0 * zz)) ** 2), "k-", lw=1,
+        ax.plot(zz, 1.0 / (1.0 - (1.0 / (4.0 * zz)) ** 2), "k-", lw=1, gid=REFERENCE,
                 label="Cheeseman & Bennett, 1/(1 - (R/4z)^2)")  # paper Eq. 1
         ax.set_xlabel("hub height z/R (-)")
         ax.set_ylabel("thrust ratio T_IGE / T_OGE (-)")
@@ -355,7 +440,7 @@ class Plotter:
         for name, values in r.items():
             if name.startswith("Vr_over_vh_r"):
                 ax.plot(values, z, label="r/R = " + name[len("Vr_over_vh_r"):])
-        ax.axvline(0.0, color="gray", lw=0.8)
+        ax.axvline(0.0, color="gray", lw=0.8, gid=REFERENCE)
         ax.set_xlabel("time- and azimuth-mean radial velocity V_r / v_h (-)")
         ax.set_ylabel("height z/R (-)")
         ax.grid(True, alpha=0.3)
@@ -402,7 +487,7 @@ class Plotter:
                     ax.text(0.5, 0.5, "no mobilised clusters", transform=ax.transAxes,
                             ha="center", va="center")
                 if b == 2:
-                    ax.axhline(0.0, color="saddlebrown", lw=1)
+                    ax.axhline(0.0, color="saddlebrown", lw=1, gid=REFERENCE)
                 else:
                     ax.set_aspect("equal", adjustable="datalim")
                 ax.set_xlabel(labels[0])
@@ -420,7 +505,7 @@ class Plotter:
                 sel = origin[moving] == k
                 ax.scatter(p[sel, 0], p[sel, 2], s=2, label=ORIGIN_NAMES.get(k, str(k)),
                            rasterized=True)
-            ax.axhline(0.0, color="saddlebrown", lw=1)
+            ax.axhline(0.0, color="saddlebrown", lw=1, gid=REFERENCE)
             ax.set_xlabel("x (m)")
             ax.set_ylabel("z (m)")
             ax.legend(title="origin", markerscale=4)
@@ -588,7 +673,8 @@ class Plotter:
             az = np.linspace(-math.radians(fh) / 2, math.radians(fh) / 2, 400)
             # Horizon: the rays with no vertical component, tan e = -cos a tan(pitch).
             horizon = np.degrees(np.arctan(-np.cos(az) * math.tan(pitch)))
-            ax.plot(-np.degrees(az), horizon, color="deepskyblue", lw=1.2, label="horizon")
+            ax.plot(-np.degrees(az), horizon, color="deepskyblue", lw=1.2, label="horizon",
+                    gid=REFERENCE)
             if "disk_center_m" in vis and "disk_radius_m" in vis:
                 t = view.get("time_s", 0.0)
                 c = np.array(vis["disk_center_m"]) + np.array(
@@ -609,7 +695,8 @@ class Plotter:
                 # No line across a jump in bearing (the circle passing behind the eye).
                 jump = np.abs(np.diff(bx, prepend=bx[0])) > 30
                 bx[jump] = np.nan
-                ax.plot(bx, by, "--", color="orange", lw=1.2, label="rotor disk edge")
+                ax.plot(bx, by, "--", color="orange", lw=1.2, label="rotor disk edge",
+                        gid=REFERENCE)
             ax.set_xlim(-fh / 2, fh / 2)
             ax.set_ylim(-fv / 2, fv / 2)
             ax.set_xlabel("bearing right of the view axis (deg)")
@@ -638,6 +725,7 @@ def make_figures(run, out_dir, quiet=False):
         raise InputError("cannot create %s: %s" % (out_dir, e.strerror or e))
     p = Plotter(run, out_dir)
     p.all()
+    write_sidecar(os.path.join(out_dir, SIDECAR), p.extents)
     if not quiet:
         for name, title in p.made:
             print("wrote %s  (%s)" % (os.path.join(out_dir, name), title))

@@ -6,7 +6,8 @@
 TEST is one of:
   run_plot   runs tests/plot/small_case.toml with `dustwake run --plot` into WORK_DIR/run
              (the fixture of the others) and checks that the figures were written
-  figures    every figure of the run is a PNG of its stated size and not blank
+  figures    every figure of the run is a PNG of its stated size and not blank, and the data
+             it drew (figures.json) spans what the run's own files hold
   skipped    figures whose inputs are absent are skipped and named; dust_population.csv and
              a summary with ground_effect, when present, give their figures
   report     the report of the run (with and without spec_8_2.md) lists every SPEC 8.2
@@ -16,7 +17,11 @@ TEST is one of:
              a Python without matplotlib give clear errors and their exit statuses
 """
 
+import csv
+import json
+import math
 import os
+import re
 import shutil
 import struct
 import subprocess
@@ -26,6 +31,13 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 FIGURE_SIZE = (800, 600)   # tools/dustwake_plot.py FIGURE_SIZE_PX
 PILOT_SIZE = (1000, 500)   # tools/dustwake_plot.py PILOT_SIZE_PX
 PIXEL_VARIANCE_FLOOR = 1e-3  # of the grey level in [0, 1]; a blank canvas has 0
+# The plotted extents (figures.json) against those computed here from the run's files: both
+# read the same numbers, so they agree to rounding, 1e-6 of the range's magnitude. The time
+# axes against summary.json's sim_time_s: within 1e-6 s (the CSV files keep 9 digits).
+EXTENT_RTOL = 1e-6
+TIME_TOL_S = 1e-6
+BO105_RADIUS_M = 4.912     # SPEC 8.1, the rotor's default radius_m (small_case.toml sets none)
+PILOT_FOV_DEG = (120.0, 60.0)  # SPEC 6a: the pilot's field of view, the default of the case
 
 # The figures the small run must give: its output time is 0.15 s (snapshot at 0.153 s), it
 # ends at 0.301 s, and two origins (entrained, placed) are in the air.
@@ -98,6 +110,212 @@ def pixel_variance(path):
     return float(grey.var())
 
 
+# ----------------------------------------------------------------------------- extents
+# Read independently of tools/dustwake_plot.py: the csv module, a regular expression for the
+# .vtp arrays, tomllib for the case.
+
+def columns(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return {name: [float(r[i]) for r in rows[1:] if r] for i, name in enumerate(rows[0])}
+
+
+def vtp_array(path, name):
+    with open(path) as f:
+        text = f.read()
+    m = re.search(r'<DataArray[^>]*Name="%s"[^>]*>(.*?)</DataArray>' % name, text, re.S)
+    check(m is not None, "%s has no array %s" % (path, name))
+    return [float(v) for v in m.group(1).split()]
+
+
+def span(values):
+    values = [v for v in values if math.isfinite(v)]
+    return [min(values), max(values)] if values else None
+
+
+def load_case(run_dir):
+    import tomllib
+    with open(os.path.join(run_dir, "case.toml"), "rb") as f:
+        return tomllib.load(f)
+
+
+def nearest_row(t_s, t):
+    """Index of the row of time t (the rows are every step; half a step apart at most)."""
+    i = min(range(len(t_s)), key=lambda j: abs(t_s[j] - t))
+    step = t_s[1] - t_s[0]
+    check(abs(t_s[i] - t) <= step / 2 + 1e-9, "no row at t = %g s" % t)
+    return i
+
+
+def moving_points(vtp):
+    """Points of the clusters that carry grains in the boundary layer (state 1) or airborne
+    (2): the mobilised clusters the cloud figures draw."""
+    p = vtp_array(vtp, "Points")
+    state, weight = vtp_array(vtp, "state"), vtp_array(vtp, "weight")
+    return [(p[3 * i], p[3 * i + 1], p[3 * i + 2]) for i in range(len(state))
+            if state[i] in (1.0, 2.0) and weight[i] > 0]
+
+
+def mobilised_count(run_dir, t):
+    """Mobilised clusters at t by other files than the snapshot: dust_population.csv's
+    mobilised_clusters less the tracers (no grains, not drawn) mobilised then."""
+    pop = columns(os.path.join(run_dir, "dust_population.csv"))
+    i = nearest_row(pop["t_s"], t)
+    traj = columns(os.path.join(run_dir, "trajectories.csv"))
+    tracers = sum(1 for tt, st in zip(traj.get("t_s", []), traj.get("state", []))
+                  if abs(tt - pop["t_s"][i]) < 1e-7 and st in (1.0, 2.0))
+    return int(pop["mobilised_clusters"][i]) - tracers
+
+
+def expected_plots(run_dir, name):
+    """What each plot of figure `name` must span, from the run's files: a list (one per plot)
+    of {"x": [lo, hi], "y": [lo, hi], and "points" or "values" where known}. Fails for a figure
+    it has no rule for, so that a new figure cannot go unchecked."""
+    f = lambda n: os.path.join(run_dir, n)
+    summary = json.load(open(f("summary.json")))
+    end = summary["sim_time_s"]
+    m = re.match(r"(?:cloud_(top|side|origin)|dust_(height|speed)_histogram|pilot_view)_"
+                 r"(t[0-9.]+|end)\.png$", name)
+    if name in ("wake_top.png", "wake_side.png"):
+        p = vtp_array(f("wake.vtp"), "Points")
+        b = 1 if name == "wake_top.png" else 2
+        return [{"x": span(p[0::3]), "y": span(p[b::3])}]
+    if name == "groundwash_contour.png":
+        g = columns(f("groundwash.csv"))
+        return [{"x": span(g["x_m"]), "y": span(g["y_m"])}]
+    if name == "groundwash_profiles.png":
+        # Along x and y through the hub at (0, 0), in R.
+        g = columns(f("groundwash.csv"))
+        on_x = [i for i, y in enumerate(g["y_m"]) if abs(y) < 1e-6]
+        on_y = [i for i, x in enumerate(g["x_m"]) if abs(x) < 1e-6]
+        check(on_x and on_y, "groundwash.csv has no grid line through the hub")
+        return [{"x": span([g["x_m"][i] / BO105_RADIUS_M for i in on_x] +
+                           [g["y_m"][i] / BO105_RADIUS_M for i in on_y]),
+                 "y": span([g["mean_vector_mps"][i] for i in on_x + on_y]),
+                 "points": len(on_x) + len(on_y)}]
+    if name == "radial_velocity.png":
+        r = columns(f("radial_velocity.csv"))
+        vr = [v for k, vs in r.items() if k.startswith("Vr_over_vh_r") for v in vs]
+        return [{"x": span(vr), "y": span(r["z_over_R"])}]
+    if name in ("dust_mean_height.png", "dust_mean_speed.png", "dust_mobilised_history.png"):
+        d = columns(f("dust_history.csv"))
+        col, scale = {"dust_mean_height.png": ("_mean_height_m", 1.0),
+                      "dust_mean_speed.png": ("_mean_speed_mps", 1.0),
+                      "dust_mobilised_history.png": ("_mobilised_fraction", 100.0)}[name]
+        ys = [scale * v for k, vs in d.items() if re.match(r"class\d+%s$" % col, k) for v in vs]
+        return [{"x": [0.0, end], "y": span(ys), "time": True}]
+    if name == "dust_population.png":
+        d = columns(f("dust_population.csv"))
+        grains = [v for k, vs in d.items() if k != "t_s" and "cluster" not in k for v in vs]
+        clusters = [v for k, vs in d.items() if "cluster" in k for v in vs]
+        return [{"x": [0.0, end], "y": span(grains), "time": True},
+                {"x": [0.0, end], "y": span(clusters), "time": True}]
+    if name == "trajectories.png":
+        d = columns(f("trajectories.csv"))
+        return [{"x": span([math.hypot(x, y) for x, y in zip(d["x_m"], d["y_m"])]),
+                 "y": span(d["z_m"]), "points": len(d["z_m"])}]
+    if name == "mobilised_fraction.png":
+        # Diameters from the case; fractions from dust_history.csv at the end and at each
+        # output time (the figure reads summary.json).
+        case = load_case(run_dir)["dust"]
+        diameters = [case.get("diameter_um")] + \
+            [b["diameter_um"] for b in case.get("size_bin", [])] + \
+            [c["diameter_um"] for c in case.get("cluster", []) if "diameter_um" in c]
+        d = columns(f("dust_history.csv"))
+        n = sum(1 for k in d if re.match(r"class\d+_mobilised_fraction$", k))
+        ys = [d["class%d_%s" % (k, c)][-1] for k in range(n)
+              for c in ("mobilised_fraction", "ever_mobilised_fraction")]
+        for t in case.get("output_times_s", []):
+            i = nearest_row(d["t_s"], t)
+            ys += [d["class%d_mobilised_fraction" % k][i] for k in range(n)]
+        return [{"x": span([v for v in diameters if v is not None]),
+                 "y": span([100 * v for v in ys]), "points": len(ys)}]
+    if name == "ground_effect.png":
+        ge = summary["ground_effect"]
+        return [{"x": span([p["z_over_R"] for p in ge]),
+                 "y": span([p[k] for p in ge for k in ("thrust_ratio_constant_power",
+                                                       "thrust_ratio_constant_collective")])}]
+    if m and m.group(1):  # cloud_<view>_<t>.png
+        vtp = f("dust.vtp" if m.group(3) == "end" else "dust_%s.vtp" % m.group(3))
+        pts = moving_points(vtp)
+        t = end if m.group(3) == "end" else float(m.group(3)[1:])
+        count = mobilised_count(run_dir, t)
+        check(len(pts) == count, "%s: %d mobilised clusters drawn from the snapshot, %d by "
+              "dust_population.csv and trajectories.csv" % (name, len(pts), count))
+        b = 1 if m.group(1) == "top" else 2
+        return [{"x": span([p[0] for p in pts]), "y": span([p[b] for p in pts]),
+                 "points": count}]
+    if m and m.group(2):  # dust_<kind>_histogram_<t>.png
+        h = columns(f("dust_%s_histogram.csv" % m.group(2)))
+        rows = [i for i, t in enumerate(h["time_s"]) if "t%.3f" % t == m.group(3)]
+        check(rows, "%s: no rows of its time in the CSV" % name)
+        return [{"x": span([h["bin_low"][i] for i in rows] + [h["bin_high"][i] for i in rows]),
+                 "y": span([100 * h["fraction"][i] for i in rows])}]
+    if m:  # pilot_view_<t>.png: the field of view (SPEC 6a) and the rays' transmittance
+        vis = summary["visibility"]
+        check((vis["fov_horizontal_deg"], vis["fov_vertical_deg"]) == PILOT_FOV_DEG,
+              "summary.json's field of view is not SPEC 6a's 120 x 60 deg")
+        view = [v for v in vis["views"] if v["file"] == name.replace(".png", ".csv")]
+        check(len(view) == 1, "%s: no view of its name in summary.json" % name)
+        tr = columns(f(view[0]["file"]))["transmittance"]
+        check(len(tr) == vis["rows"] * vis["columns"], "%s: not rows x columns rays" % name)
+        return [{"x": [-PILOT_FOV_DEG[0] / 2, PILOT_FOV_DEG[0] / 2],
+                 "y": [-PILOT_FOV_DEG[1] / 2, PILOT_FOV_DEG[1] / 2], "values": span(tr)}]
+    fail("no extent rule for figure %s: add one to expected_plots()" % name)
+
+
+def close(got, want, tol):
+    if want is None or got is None:
+        return got is None and want is None
+    return all(abs(g - w) <= tol for g, w in zip(got, want))
+
+
+def check_extents(fig_dir, run_dir, names=None):
+    """figures.json against the PNGs of fig_dir and, for each figure (or those of `names`),
+    its plotted ranges against expected_plots(). Returns the number of plots checked."""
+    with open(os.path.join(fig_dir, "figures.json")) as f:
+        side = json.load(f)
+    check(side.get("format") == "dustwake figures 1", "figures.json: format %r"
+          % side.get("format"))
+    entries = {e["file"]: e for e in side["figures"]}
+    check(len(entries) == len(side["figures"]), "figures.json lists a figure twice")
+    pngs = sorted(n for n in os.listdir(fig_dir) if n.endswith(".png"))
+    check(sorted(entries) == pngs, "figures.json lists %s, the directory holds %s"
+          % (sorted(entries), pngs))
+    checked = 0
+    for name in names or pngs:
+        e = entries[name]
+        check(tuple(e["size_px"]) == png_size(os.path.join(fig_dir, name)),
+              "%s: figures.json says %r pixels" % (name, e["size_px"]))
+        want = expected_plots(run_dir, name)
+        check(len(e["plots"]) == len(want), "%s: %d plots, expected %d"
+              % (name, len(e["plots"]), len(want)))
+        for got, exp in zip(e["plots"], want):
+            for key in ("x", "y", "values"):
+                if key not in exp:
+                    continue
+                w = exp[key]
+                mag = max(abs(w[0]), abs(w[1]), w[1] - w[0]) if w else 0.0
+                tol = TIME_TOL_S if key == "x" and exp.get("time") else \
+                    EXTENT_RTOL * mag + 1e-12
+                check(close(got.get(key), w, tol), "%s (%s against %s): %s plotted %s, the "
+                      "run's files give %s (tolerance %.2g)" % (name, got["xlabel"], got["ylabel"],
+                                                               key, got.get(key), w, tol))
+            if "points" in exp:
+                check(got["points"] == exp["points"], "%s: %d points plotted, the run has %d"
+                      % (name, got["points"], exp["points"]))
+            print("extent ok %-34s x %s y %s%s" % (
+                name, fmt(got["x"]), fmt(got["y"]),
+                " T %s" % fmt(got["values"]) if "values" in got else
+                " n %d" % got["points"] if "points" in exp else ""))
+            checked += 1
+    return checked
+
+
+def fmt(r):
+    return "[%.4g, %.4g]" % tuple(r) if r else "none"
+
+
 def test_run_plot(binary, work):
     out = os.path.join(work, "run")
     shutil.rmtree(out, ignore_errors=True)
@@ -128,6 +346,8 @@ def test_figures(binary, work):
         check(var > PIXEL_VARIANCE_FLOOR, "%s looks blank (pixel variance %.2g)" % (name, var))
         print("ok %-36s %dx%d variance %.4f" % ((name,) + size + (var,)))
     print("%d figures checked" % len(made))
+    plots = check_extents(fig_dir, os.path.join(work, "run"))
+    print("%d plots' extents match the run's files" % plots)
 
 
 def copy_run(work, name):
@@ -149,7 +369,6 @@ def test_skipped(binary, work):
             f.write("%g,%g,%g,%d,%d\n" % (t, 1e3 * (1 + i) ** 2, 10.0 * (1 + i) ** 3,
                                           100 + 10 * i, 5 + i))
     # A ground-effect sweep's results, as a run with [ground_effect] writes them.
-    import json
     with open(os.path.join(d, "summary.json")) as f:
         summary = json.load(f)
     summary["ground_effect"] = [
@@ -173,6 +392,20 @@ def test_skipped(binary, work):
         check(os.path.isfile(path), "no " + name)
         check(png_size(path) == FIGURE_SIZE, name + " has the wrong size")
         check(pixel_variance(path) > PIXEL_VARIANCE_FLOOR, name + " looks blank")
+    # The synthetic inputs' extents in closed form: the sweep z/R 0.75 to 2, ratios from
+    # 1 + 0.05/2 to 1 + 0.07/0.75; the population over t 0 to 0.95 s, grains from 10 (rebound,
+    # first row) to 1e3 * 20^2, clusters from 5 to 100 + 10 * 19.
+    with open(os.path.join(figs, "figures.json")) as f:
+        drawn = {e["file"]: e["plots"] for e in json.load(f)["figures"]}
+    for name, want in (("ground_effect.png", [((0.75, 2.0), (1.025, 1 + 0.07 / 0.75))]),
+                       ("dust_population.png", [((0.0, 0.95), (10.0, 4e5)),
+                                                ((0.0, 0.95), (5.0, 290.0))])):
+        check(len(drawn[name]) == len(want), name + ": wrong number of plots")
+        for got, (x, y) in zip(drawn[name], want):
+            for key, w in (("x", x), ("y", y)):
+                check(close(got[key], w, EXTENT_RTOL * max(map(abs, w))),
+                      "%s: %s plotted %s, the synthetic input spans %s" % (name, key, got[key], w))
+    check_extents(figs, d, ["ground_effect.png"])
     # --out puts the figures elsewhere
     other = os.path.join(work, "other_figures")
     shutil.rmtree(other, ignore_errors=True)
@@ -256,6 +489,7 @@ def test_no_rotor(binary, work):
     figs = os.path.join(out, "figures")
     for name in ("cloud_top_end.png", "pilot_view_t0.050.png", "dust_mean_height.png"):
         check(os.path.isfile(os.path.join(figs, name)), "no " + name)
+    check_extents(figs, out)
     rc, text = run([binary, "report", out])
     check(rc == 0, "report without a rotor: rc %d, %s" % (rc, text))
     with open(os.path.join(out, "report.html")) as f:
