@@ -12,7 +12,7 @@ endif()
 option(DUSTWAKE_BUILD_TESTS "Build the doctest suite" ON)
 option(DUSTWAKE_BUILD_CLI "Build the dustwake command-line program" ON)
 option(DUSTWAKE_BUILD_BENCH "Build the benchmarks in bench/ (needs Google Benchmark)" OFF)
-option(DUSTWAKE_BUILD_EXAMPLES "Build the C (and Fortran) frame-loop examples" ON)
+option(DUSTWAKE_BUILD_EXAMPLES "Build the C, C++ (and Fortran) examples" ON)
 option(DUSTWAKE_BUILD_FORTRAN "Build the Fortran module and example if a Fortran compiler is found" ON)
 
 include(GNUInstallDirs)
@@ -103,14 +103,13 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
   set_target_properties(dustwake_c PROPERTIES LINK_DEPENDS ${DUSTWAKE_C_MAP})
 endif()
 
-# The C example: C99 that includes only dustwake.h, warnings as errors, so that the header
-# stays plain C.
+# The examples (examples/c_coupling, cpp_embed and, below, fortran_coupling) are standalone
+# projects that find_package(dustwake) when built on their own; added here they take this
+# build's targets instead, so the tests (and the sanitizer build) run them in-tree too.
 if(DUSTWAKE_BUILD_EXAMPLES)
-  add_executable(c_frame_loop examples/c_frame_loop.c)
-  set_target_properties(c_frame_loop PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
-                        C_EXTENSIONS OFF)
-  target_compile_options(c_frame_loop PRIVATE -Wall -Wextra -pedantic -Werror)
-  target_link_libraries(c_frame_loop PRIVATE dustwake_c)
+  set(dustwake_EXAMPLES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/examples)
+  add_subdirectory(examples/c_coupling)
+  add_subdirectory(examples/cpp_embed)
 endif()
 
 # Fortran: the module over the C API (capi/dustwake.f90) and its example, only where CMake
@@ -134,9 +133,7 @@ if(DUSTWAKE_BUILD_FORTRAN)
       target_compile_options(dustwake_fortran PRIVATE ${DUSTWAKE_FORTRAN_FLAGS})
     endif()
     if(DUSTWAKE_BUILD_EXAMPLES)
-      add_executable(fortran_frame_loop examples/fortran_frame_loop.f90)
-      target_link_libraries(fortran_frame_loop PRIVATE dustwake_fortran)
-      target_compile_options(fortran_frame_loop PRIVATE ${DUSTWAKE_FORTRAN_FLAGS})
+      add_subdirectory(examples/fortran_coupling)
     endif()
   else()
     message(STATUS "dustwake: no Fortran compiler; the Fortran module and example are not built")
@@ -170,19 +167,24 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/include/dustwake/version.hpp
 install(FILES capi/dustwake.h ${CMAKE_CURRENT_BINARY_DIR}/generated/capi/dustwake_export.h
               ${CMAKE_CURRENT_BINARY_DIR}/generated/capi/dustwake_version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(DUSTWAKE_INSTALL_EXAMPLESDIR ${CMAKE_INSTALL_DATADIR}/dustwake/examples)
+set(DUSTWAKE_INSTALL_FORTRAN_MODULE ${CMAKE_INSTALL_DATADIR}/dustwake/fortran/dustwake.f90)
 install(FILES capi/dustwake.f90 DESTINATION ${CMAKE_INSTALL_DATADIR}/dustwake/fortran)
 install(EXPORT dustwakeTargets NAMESPACE dustwake::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dustwake)
 configure_package_config_file(cmake/dustwakeConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/dustwakeConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dustwake)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dustwake
+  PATH_VARS DUSTWAKE_INSTALL_EXAMPLESDIR DUSTWAKE_INSTALL_FORTRAN_MODULE)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/dustwakeConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dustwakeConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/dustwakeConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dustwake)
-install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dustwake/examples
-        FILES_MATCHING PATTERN "*.toml" PATTERN "*.md" PATTERN "*.c" PATTERN "*.f90")
+# The example projects install whole (CMakeLists.txt and sources), ready to copy and build.
+install(DIRECTORY examples/ DESTINATION ${DUSTWAKE_INSTALL_EXAMPLESDIR}
+        FILES_MATCHING PATTERN "*.toml" PATTERN "*.md" PATTERN "*.c" PATTERN "*.f90"
+                       PATTERN "*.cpp" PATTERN "CMakeLists.txt")
 
 if(DUSTWAKE_BUILD_TESTS)
   enable_testing()

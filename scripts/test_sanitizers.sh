@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the C API, its tests and the C and Fortran examples with AddressSanitizer and
 # UndefinedBehaviorSanitizer in build/sanitizers/ and runs the C API's tests there (ctest -R
-# capi: the doctest cases, the symbol check and both frame loops). Any sanitizer report fails.
+# capi: the doctest cases, the symbol check and the C and Fortran coupling examples). Any
+# sanitizer report fails.
 # Run scripts/setup.sh first. Extra arguments go to ctest.
 set -euo pipefail
 

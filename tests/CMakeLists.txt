@@ -23,7 +23,37 @@ add_test(NAME install_and_consume
           -DGENERATOR=${CMAKE_GENERATOR}
           -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
-set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600 LABELS install)
+set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600 LABELS install
+                     FIXTURES_SETUP dustwake_installed)
+
+# The example projects as a user builds them: each installed copy configured on its own
+# against that prefix, built and run (a shortened flight: the hover and the first 1.5 s of
+# the descent, which give the T_OGE reference and a row of gain; the whole flight takes about
+# two minutes on one core).
+set(_example_args -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install_test/prefix
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_examples -DCONFIG=$<CONFIG>
+    -DGENERATOR=${CMAKE_GENERATOR} -DC_COMPILER=${CMAKE_C_COMPILER}
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER})
+set(_approach ${CMAKE_CURRENT_BINARY_DIR}/install_test/prefix/${CMAKE_INSTALL_DATADIR}/dustwake/examples/landing_approach.toml)
+set(_example_names c_coupling cpp_embed)
+set(c_coupling_run "${_approach}|2.5")
+set(c_coupling_expect "T_OGE = [0-9.]+ N")
+set(cpp_embed_run "${CMAKE_CURRENT_BINARY_DIR}/install_test/prefix/${CMAKE_INSTALL_DATADIR}/dustwake/examples/frame_loop.toml|2")
+set(cpp_embed_expect " 2 +0.2830 +[0-9]+")
+if(DUSTWAKE_HAVE_FORTRAN)
+  list(APPEND _example_names fortran_coupling)
+  list(APPEND _example_args -DFortran_COMPILER=${CMAKE_Fortran_COMPILER})
+  set(fortran_coupling_run "${c_coupling_run}")
+  set(fortran_coupling_expect "${c_coupling_expect}")
+endif()
+foreach(_example IN LISTS _example_names)
+  add_test(NAME "example: ${_example}"
+    COMMAND ${CMAKE_COMMAND} ${_example_args} -DEXAMPLE=${_example}
+            "-DARGS=${${_example}_run}" "-DEXPECT=${${_example}_expect}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_example_test.cmake)
+  set_tests_properties("example: ${_example}" PROPERTIES TIMEOUT 300 LABELS "install;examples"
+                       FIXTURES_REQUIRED dustwake_installed)
+endforeach()
 
 # The C API's library exports only dw_* symbols, and all that dustwake.h declares.
 add_test(NAME capi_symbols
@@ -32,19 +62,24 @@ add_test(NAME capi_symbols
           -P ${CMAKE_CURRENT_SOURCE_DIR}/capi/check_symbols.cmake)
 set_tests_properties(capi_symbols PROPERTIES LABELS capi TIMEOUT 60)
 
-# The frame-loop examples on the short case: 0.5 s of 60 Hz frames; any failed call (or a
+# The examples, built in-tree (the install tests below build them against the installed
+# package too): the first 1.5 s of the landing approach (the hover and the start of the
+# descent) in C and Fortran, two rotor turns of the short case in C++. Any failed call (or a
 # non-finite number in the table) fails the test.
 if(DUSTWAKE_BUILD_EXAMPLES)
-  add_test(NAME capi_c_frame_loop
-    COMMAND c_frame_loop ${PROJECT_SOURCE_DIR}/examples/frame_loop.toml 0.5)
-  set_tests_properties(capi_c_frame_loop PROPERTIES LABELS capi TIMEOUT 120
+  add_test(NAME capi_c_coupling
+    COMMAND c_coupling ${PROJECT_SOURCE_DIR}/examples/landing_approach.toml 1.5)
+  set_tests_properties(capi_c_coupling PROPERTIES LABELS capi TIMEOUT 300
                        FAIL_REGULAR_EXPRESSION "nan|NaN")
   if(DUSTWAKE_HAVE_FORTRAN)
-    add_test(NAME capi_fortran_frame_loop
-      COMMAND fortran_frame_loop ${PROJECT_SOURCE_DIR}/examples/frame_loop.toml 0.5)
-    set_tests_properties(capi_fortran_frame_loop PROPERTIES LABELS capi TIMEOUT 120
+    add_test(NAME capi_fortran_coupling
+      COMMAND fortran_coupling ${PROJECT_SOURCE_DIR}/examples/landing_approach.toml 1.5)
+    set_tests_properties(capi_fortran_coupling PROPERTIES LABELS capi TIMEOUT 300
                          FAIL_REGULAR_EXPRESSION "nan|NaN")
   endif()
+  add_test(NAME cpp_embed COMMAND cpp_embed ${PROJECT_SOURCE_DIR}/examples/frame_loop.toml 2)
+  set_tests_properties(cpp_embed PROPERTIES LABELS examples TIMEOUT 120
+                       FAIL_REGULAR_EXPRESSION "nan|NaN")
 endif()
 
 # The plots and the report (tools/dustwake_plot.py through `dustwake plot`, `report` and

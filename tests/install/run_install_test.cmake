@@ -1,6 +1,7 @@
-# Installs the current dustwake build tree into a fresh prefix, builds the consumer project
-# in tests/install against that prefix with find_package(dustwake CONFIG), and runs it.
-# Any failing step fails the test.
+# Installs the current dustwake build tree into a fresh prefix (<WORK_DIR>/prefix), builds the
+# consumer project in tests/install against that prefix with find_package(dustwake CONFIG),
+# and runs it. Any failing step fails the test. The example tests (run_example_test.cmake)
+# then build against the same prefix.
 #
 #   cmake -DDUSTWAKE_BUILD_DIR=<build> -DCONSUMER_SOURCE_DIR=<src>/tests/install
 #         -DWORK_DIR=<build>/install_test -DEXPECTED_VERSION=x.y.z
@@ -36,10 +37,8 @@ endfunction()
 run_step(install ${CMAKE_COMMAND} --install ${DUSTWAKE_BUILD_DIR} --prefix ${prefix}
          ${config_args})
 
-include(GNUInstallDirs)
 set(configure_args -S ${CONSUMER_SOURCE_DIR} -B ${consumer_build}
-    -DCMAKE_PREFIX_PATH=${prefix}
-    -DDUSTWAKE_SHARE_DIR=${prefix}/${CMAKE_INSTALL_DATADIR}/dustwake)
+    -DCMAKE_PREFIX_PATH=${prefix})
 if(DEFINED GENERATOR AND NOT "${GENERATOR}" STREQUAL "")
   list(APPEND configure_args -G ${GENERATOR})
 endif()
@@ -62,19 +61,3 @@ message(STATUS "install test: ${step_output}")
 if(NOT step_output MATCHES "dustwake ${EXPECTED_VERSION}:")
   message(FATAL_ERROR "install test: installed version.hpp does not say ${EXPECTED_VERSION}")
 endif()
-
-# The installed examples: three 60 Hz frames of the installed short case.
-set(short_case ${prefix}/${CMAKE_INSTALL_DATADIR}/dustwake/examples/frame_loop.toml)
-foreach(example c_frame_loop fortran_frame_loop)
-  find_program(${example}_exe ${example} PATHS ${consumer_build} ${consumer_build}/${CONFIG}
-               NO_DEFAULT_PATH)
-  if(NOT ${example}_exe)
-    if(example STREQUAL "c_frame_loop")
-      message(FATAL_ERROR "install test: c_frame_loop not found in ${consumer_build}")
-    endif()
-    message(STATUS "install test: no ${example} (no Fortran compiler)")
-    continue()
-  endif()
-  run_step(${example} ${${example}_exe} ${short_case} 0.05)
-  message(STATUS "install test: ${step_output}")
-endforeach()
