@@ -89,7 +89,7 @@ struct Owner {
 }  // namespace
 
 TEST_CASE("landing approach through the C API: at constant collective the thrust rises near "
-          "the ground as Cheeseman-Bennett's inflow says; without dust the transmittance is 1") {
+          "the ground as Cheeseman-Bennett's inflow says and without dust the transmittance is 1") {
   Owner owner;
   const std::string text = approach_case();
   {
