@@ -26,7 +26,8 @@
  *   T_ahead     transmittance through the dust from the pilot's eye (1.0 m forward of and
  *               1.0 m below the hub) straight ahead, over 100 m
  *   T_30down    the same 30 deg below the horizon (the ray ends on the ground)
- *   lifted      dust clusters lifted off the bed so far (counted by an event callback)
+ *   lifted      lift-offs of dust clusters so far (counted by an event callback; a cluster
+ *               that came down again can lift off again)
  * Exits non-zero, with the library's message, as soon as a call fails, or if the callback
  * missed an event. Plain C99 that includes only dustwake.h. */
 #include <stdio.h>

@@ -11,8 +11,8 @@
 ! frames; the gain thrust / T_OGE (T_OGE: the mean thrust from 0.5 s to 1.5 s into the
 ! descent, from 2.94R to 2.69R, out of ground effect at the same descent rate);
 ! Cheeseman-Bennett's 1/(1 - (R/4z)^2) (at constant power); the transmittance from the pilot's
-! eye (1.0 m forward of and 1.0 m below the hub) straight ahead and 30 deg down; the clusters
-! lifted so far (counted by an event callback). Stops with exit status 1 and the library's
+! eye (1.0 m forward of and 1.0 m below the hub) straight ahead and 30 deg down; the dust
+! lift-offs so far (counted by an event callback). Stops with exit status 1 and the library's
 ! message as soon as a call fails, or if the callback missed an event.
 module coupling_events
   use, intrinsic :: iso_c_binding
