@@ -62,6 +62,13 @@ add_test(NAME capi_symbols
           -P ${CMAKE_CURRENT_SOURCE_DIR}/capi/check_symbols.cmake)
 set_tests_properties(capi_symbols PROPERTIES LABELS capi TIMEOUT 60)
 
+# The Fortran module binds every function of dustwake.h (and nothing else).
+add_test(NAME capi_fortran_coverage
+  COMMAND ${CMAKE_COMMAND} -DHEADER=${PROJECT_SOURCE_DIR}/capi/dustwake.h
+          -DMODULE=${PROJECT_SOURCE_DIR}/capi/dustwake.f90
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/capi/check_fortran_coverage.cmake)
+set_tests_properties(capi_fortran_coverage PROPERTIES LABELS capi TIMEOUT 60)
+
 # The examples, built in-tree (the install tests below build them against the installed
 # package too): the first 1.5 s of the landing approach (the hover and the start of the
 # descent) in C and Fortran, two rotor turns of the short case in C++. Any failed call (or a
