@@ -14,6 +14,21 @@ option(DUSTWAKE_BUILD_CLI "Build the dustwake command-line program" ON)
 option(DUSTWAKE_BUILD_BENCH "Build the benchmarks in bench/ (needs Google Benchmark)" OFF)
 option(DUSTWAKE_BUILD_EXAMPLES "Build the C (and Fortran) frame-loop examples" ON)
 option(DUSTWAKE_BUILD_FORTRAN "Build the Fortran module and example if a Fortran compiler is found" ON)
+set(DUSTWAKE_SANITIZE "" CACHE STRING
+    "Sanitizers for every C and C++ target, as for -fsanitize= (e.g. address,undefined); the tests are then only the C API suite, label sanitize")
+
+# Sanitizer builds (scripts/test_sanitizers.sh, run by scripts/test.sh, makes one with
+# clang): any report ends the process (-fno-sanitize-recover), so a test sees it as a
+# failure, not as a line in a log.
+if(DUSTWAKE_SANITIZE)
+  set(_dw_san -fsanitize=${DUSTWAKE_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    # At -O1 clang does not vectorise the `omp simd` loops and says so for each; no matter here.
+    list(APPEND _dw_san -Wno-pass-failed)
+  endif()
+  add_compile_options("$<$<COMPILE_LANGUAGE:C,CXX>:${_dw_san}>")
+  add_link_options("$<$<LINK_LANGUAGE:C,CXX>:-fsanitize=${DUSTWAKE_SANITIZE}>")
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -97,9 +112,12 @@ target_link_libraries(dustwake_c
           OpenMP::OpenMP_CXX)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
   set(DUSTWAKE_C_MAP ${CMAKE_CURRENT_SOURCE_DIR}/capi/dustwake_c.map)
-  # --no-undefined: a C host links this library alone, so it must carry all it needs.
-  target_link_options(dustwake_c PRIVATE "LINKER:--version-script=${DUSTWAKE_C_MAP}"
-                      "LINKER:--no-undefined")
+  target_link_options(dustwake_c PRIVATE "LINKER:--version-script=${DUSTWAKE_C_MAP}")
+  # --no-undefined: a C host links this library alone, so it must carry all it needs. Not
+  # with sanitizers: their runtime is linked into the executable, not into shared libraries.
+  if(NOT DUSTWAKE_SANITIZE)
+    target_link_options(dustwake_c PRIVATE "LINKER:--no-undefined")
+  endif()
   set_target_properties(dustwake_c PROPERTIES LINK_DEPENDS ${DUSTWAKE_C_MAP})
 endif()
 
@@ -111,6 +129,11 @@ if(DUSTWAKE_BUILD_EXAMPLES)
                         C_EXTENSIONS OFF)
   target_compile_options(c_frame_loop PRIVATE -Wall -Wextra -pedantic -Werror)
   target_link_libraries(c_frame_loop PRIVATE dustwake_c)
+  if(DUSTWAKE_SANITIZE)
+    # Linked by the C++ driver: the C API's library needs UBSan's C++ runtime (vptr checks),
+    # which the C driver leaves out.
+    set_target_properties(c_frame_loop PROPERTIES LINKER_LANGUAGE CXX)
+  endif()
 endif()
 
 # Fortran: the module over the C API (capi/dustwake.f90) and its example, only where CMake

@@ -9,9 +9,12 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 # Everything the build needs. OpenMP (libgomp) comes with g++ in build-essential; gfortran
 # builds the Fortran module and example (the rest builds without it); python3-matplotlib
-# (with numpy) is for `dustwake plot` and `dustwake report` and their tests only.
+# (with numpy) is for `dustwake plot` and `dustwake report` and their tests only. clang with
+# its sanitizer and libFuzzer runtimes (libclang-rt-14-dev) and its OpenMP (libomp-14-dev)
+# is for the sanitizer build only (scripts/test_sanitizers.sh).
 packages=(build-essential cmake libeigen3-dev libsundials-dev libboost-dev doctest-dev
-          libtomlplusplus-dev gfortran python3-matplotlib)
+          libtomlplusplus-dev gfortran python3-matplotlib clang libclang-rt-14-dev
+          libomp-14-dev)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,18 +1,22 @@
 #!/usr/bin/env bash
-# Builds the C API, its tests and the C and Fortran examples with AddressSanitizer and
-# UndefinedBehaviorSanitizer in build/sanitizers/ and runs the C API's tests there (ctest -R
-# capi: the doctest cases, the symbol check and both frame loops). Any sanitizer report fails.
-# Run scripts/setup.sh first. Extra arguments go to ctest.
+# Builds the C API with clang under AddressSanitizer and UBSan in build/sanitizers/ (only the
+# library, the C API, its test suite and the C frame loop: no CLI, no Fortran, not the rest
+# of the suite) and runs the tests labelled sanitize: the C API's doctest cases (every entry
+# point with NULL, NaN and out-of-range arguments among them), the symbol check and the C
+# frame loop. Any sanitizer report fails its test (the options are compiled into the test
+# programs, tests/sanitizer_options.cpp). scripts/test.sh runs this after the main suite.
+# Needs what scripts/setup.sh installs (clang, libclang-rt-14-dev, libomp-14-dev). Extra
+# arguments go to ctest.
 set -euo pipefail
 
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-flags="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined"
-cmake -S . -B build/sanitizers -DCMAKE_BUILD_TYPE=Debug -DDUSTWAKE_BUILD_CLI=OFF \
-  -DCMAKE_C_FLAGS="${flags}" -DCMAKE_CXX_FLAGS="${flags}" \
-  -DCMAKE_Fortran_FLAGS="-O1 -g -fsanitize=address,undefined" \
-  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined"
+# clang, not GCC: the same build serves libFuzzer. The Fortran example is left out: gfortran
+# would link GCC's sanitizer runtime beside clang's. -O1 -g: the sanitizers' usual level
+# (readable reports, a few times slower than Release); Debug keeps the assertions.
+cmake -S . -B build/sanitizers -DCMAKE_BUILD_TYPE=Debug \
+      -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+      -DCMAKE_C_FLAGS_DEBUG="-O1 -g" -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+      -DDUSTWAKE_SANITIZE=address,undefined \
+      -DDUSTWAKE_BUILD_CLI=OFF -DDUSTWAKE_BUILD_FORTRAN=OFF
 cmake --build build/sanitizers -j"$(nproc)"
-export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1
-export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir build/sanitizers --output-on-failure -R capi "$@"
+ctest --test-dir build/sanitizers -L sanitize --output-on-failure "$@"

@@ -1,6 +1,25 @@
 find_package(doctest REQUIRED)
 include(doctest)
 
+# A sanitizer build (DUSTWAKE_SANITIZE) tests only the C API, with the label sanitize: its
+# doctest suite (every entry point with NULL, NaN and out-of-range arguments among the rest),
+# the symbol check and the frame loops below. The sanitizers' options are compiled into the
+# test programs (sanitizer_options.cpp), so a report stops the run from ctest or by hand.
+set(DUSTWAKE_CAPI_LABELS capi)
+if(DUSTWAKE_SANITIZE)
+  set(DUSTWAKE_CAPI_LABELS capi sanitize)
+  add_executable(dustwake_capi_tests test_main.cpp test_capi.cpp sanitizer_options.cpp)
+  target_include_directories(dustwake_capi_tests PRIVATE ${PROJECT_SOURCE_DIR}/src
+                             ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(dustwake_capi_tests PRIVATE ${DUSTWAKE_WARNINGS})
+  target_compile_definitions(dustwake_capi_tests PRIVATE DUSTWAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(dustwake_capi_tests PRIVATE dustwake dustwake_c doctest::doctest
+                        OpenMP::OpenMP_CXX)
+  # One label only: doctest_discover_tests flattens a list value into its property list.
+  doctest_discover_tests(dustwake_capi_tests TEST_PREFIX "sanitize/"
+                         PROPERTIES LABELS sanitize TIMEOUT 300)
+else()
+
 file(GLOB DUSTWAKE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp)
 add_executable(dustwake_tests ${DUSTWAKE_TEST_SOURCES})
@@ -25,24 +44,26 @@ add_test(NAME install_and_consume
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
 set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600 LABELS install)
 
+endif()  # the whole suite, not in a sanitizer build
+
 # The C API's library exports only dw_* symbols, and all that dustwake.h declares.
 add_test(NAME capi_symbols
   COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBRARY=$<TARGET_FILE:dustwake_c>
           -DHEADER=${PROJECT_SOURCE_DIR}/capi/dustwake.h
           -P ${CMAKE_CURRENT_SOURCE_DIR}/capi/check_symbols.cmake)
-set_tests_properties(capi_symbols PROPERTIES LABELS capi TIMEOUT 60)
+set_tests_properties(capi_symbols PROPERTIES LABELS "${DUSTWAKE_CAPI_LABELS}" TIMEOUT 60)
 
 # The frame-loop examples on the short case: 0.5 s of 60 Hz frames; any failed call (or a
 # non-finite number in the table) fails the test.
 if(DUSTWAKE_BUILD_EXAMPLES)
   add_test(NAME capi_c_frame_loop
     COMMAND c_frame_loop ${PROJECT_SOURCE_DIR}/examples/frame_loop.toml 0.5)
-  set_tests_properties(capi_c_frame_loop PROPERTIES LABELS capi TIMEOUT 120
+  set_tests_properties(capi_c_frame_loop PROPERTIES LABELS "${DUSTWAKE_CAPI_LABELS}" TIMEOUT 120
                        FAIL_REGULAR_EXPRESSION "nan|NaN")
   if(DUSTWAKE_HAVE_FORTRAN)
     add_test(NAME capi_fortran_frame_loop
       COMMAND fortran_frame_loop ${PROJECT_SOURCE_DIR}/examples/frame_loop.toml 0.5)
-    set_tests_properties(capi_fortran_frame_loop PROPERTIES LABELS capi TIMEOUT 120
+    set_tests_properties(capi_fortran_frame_loop PROPERTIES LABELS "${DUSTWAKE_CAPI_LABELS}" TIMEOUT 120
                          FAIL_REGULAR_EXPRESSION "nan|NaN")
   endif()
 endif()
