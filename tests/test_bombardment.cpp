@@ -810,3 +810,14 @@ TEST_CASE("bombardment runs: cluster mode at the default P_s and e finishes a st
     check_run(r, true);
   }
 }
+
+TEST_CASE("bombardment ground cells: a Case built in C++ with too fine cells is a CaseError, not undefined behaviour") {
+  // The parser rejects this (test_case.cpp); a Case changed in C++ meets the same bound in
+  // the ground reservoir, before the cell count per side (1e304) is converted to long.
+  dustwake::Case c = dustwake::parse_case(
+      "[dust]\ndiameter_um = 100\n[dust.bed]\nsize_m = 10000\nparticles = 1\n[dust.bombardment]\n");
+  c.dust->bombardment->bed_cell_m = 1e-300;
+  CHECK_THROWS_WITH_AS(dustwake::DustCloud{c},
+                       doctest::Contains("more than 10000 ground cells a side"),
+                       dustwake::CaseError);
+}

@@ -227,6 +227,22 @@ TEST_CASE("[ground_effect] is optional and validated") {
   check_error("[ground_effect]\nrevolutions = 0\n", {}, {"ground_effect.revolutions", "(0, 200]"});
 }
 
+TEST_CASE("the bombardment's ground cells are at most 1e4 a side of the bed") {
+  const std::string bed = "[dust]\ndiameter_um = 100\n[dust.bed]\nsize_m = 70.0\nparticles = 10\n";
+  // 70 m in 7 mm cells is exactly 1e4 a side: allowed.
+  CHECK(parse_case(bed + "[dust.bombardment]\nbed_cell_m = 0.007\n").dust->bombardment->bed_cell_m ==
+        0.007);
+  check_error(bed + "[dust.bombardment]\nbed_cell_m = 0.001\n", {},
+              {"test.toml:7:", "dust.bombardment.bed_cell_m = 0.001: must be >= 0.007",
+               "dust.bed.size_m / 10000"});
+  // Regression (fuzzing): 1e-300 m cells were accepted and their count per side, 1e304
+  // here, was converted to long (undefined behaviour).
+  check_error("[dust]\n[dust.bed]\nsize_m = 10000\n[dust.bombardment]\nbed_cell_m = 1e-300\n",
+              {}, {"dust.bombardment.bed_cell_m = 1e-300: must be >= 1"});
+  // Without a bed there are no ground cells, and no bound.
+  CHECK_NOTHROW(parse_case("[dust]\n[dust.bombardment]\nbed_cell_m = 1e-300\n"));
+}
+
 TEST_CASE("load_case_file names an unreadable path") {
   const std::string missing = (fs::temp_directory_path() / "dustwake_no_such_case.toml").string();
   try {

@@ -59,6 +59,10 @@ enum class EjectaSpawning {
   sampled,       ///< K normal draws, shifted and scaled so mean and variances are exact
 };
 
+/// The most ground cells a side of the bed that dust.bombardment.bed_cell_m may make: 1e8
+/// cells, 0.8 GB for each size class (a 70 m bed in 7 mm cells).
+inline constexpr long kMaxBedCellsPerSide = 10000;
+
 /// dust.bombardment: impacts make craters, rebound and ejecta (SPEC 5; paper section 5).
 /// The table's presence switches bombardment on; without it an impact deposits the cluster.
 struct BombardmentSettings {
@@ -69,7 +73,8 @@ struct BombardmentSettings {
   double restitution = 0.6;   ///< restitution: e of Eq. 20, [0, 1]
   EjectaSpawning spawning = EjectaSpawning::sigma_points;  ///< spawning: "sigma_points" | "sampled"
   int ejecta_clusters = 4;    ///< ejecta_clusters: K of "sampled", [2, 64] (sigma points: 4)
-  /// bed_cell_m: edge of the ground cells whose erodible mass ejection depletes, m, (0, 100]
+  /// bed_cell_m: edge of the ground cells whose erodible mass ejection depletes, m, (0, 100],
+  /// and at least dust.bed.size_m / kMaxBedCellsPerSide
   double bed_cell_m = 1.0;
   /// max_impacts_per_step: impacts one cluster may have within one step before it is put to
   /// rest (a grain bouncing ever lower in a single step), [1, 1000]

@@ -553,7 +553,20 @@ DustSettings read_dust(const Reporter& rep, const toml::table* table) {
   d.output_times_s = s.number_list("output_times_s", {}, closed(0, 3600));
   std::sort(d.output_times_s.begin(), d.output_times_s.end());
   d.track_points_m = s.vec2_list("track_points_m", any_finite());
-  if (const toml::table* b = s.subtable("bombardment")) d.bombardment = read_dust_bombardment(rep, b);
+  const toml::table* bombardment = s.subtable("bombardment");
+  if (bombardment) d.bombardment = read_dust_bombardment(rep, bombardment);
+  // The bed's erodible mass is held per ground cell (dust::GroundReservoir): a fine cell on a
+  // large bed would ask for more cells than any memory holds (1e-3 m on 1e4 m: 1e14).
+  if (d.bed && d.bombardment) {
+    const double per_side = d.bed->size_m / d.bombardment->bed_cell_m;
+    if (per_side - 1e-9 > double(kMaxBedCellsPerSide)) {
+      const toml::node* at = bombardment->get("bed_cell_m");  // the default 1 m always fits
+      rep.fail(at, "dust.bombardment.bed_cell_m = " + format_number(d.bombardment->bed_cell_m) +
+                       ": must be >= " + format_number(d.bed->size_m / double(kMaxBedCellsPerSide)) +
+                       " (dust.bed.size_m / " + std::to_string(kMaxBedCellsPerSide) + ": at most " +
+                       std::to_string(kMaxBedCellsPerSide) + " ground cells a side of the bed)");
+    }
+  }
   if (const toml::table* m = s.subtable("merge")) d.merge = read_dust_merge(rep, m);
   if (s.raw("events_window_s")) {
     const auto w = s.vec2("events_window_s", {0.0, 0.0}, closed(0, 1e6));

@@ -3,15 +3,27 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "dust/compensated_sum.hpp"
+#include "dustwake/case.hpp"
 
 namespace dustwake::dust {
 
 GroundReservoir::GroundReservoir(double cx, double cy, double size_m, double cell_m,
                                  const std::vector<double>& kg_per_m2)
     : classes_(int(kg_per_m2.size())) {
-  n_ = std::max(1L, long(std::ceil(size_m / cell_m - 1e-9)));
+  // Checked before the conversion to long, which is undefined for a quotient out of its range
+  // (a 1e4 m bed in 1e-300 m cells once became one cell); the case parser says the same with
+  // the key's place in the file.
+  const double per_side = std::ceil(size_m / cell_m - 1e-9);
+  if (!(per_side <= double(kMaxBedCellsPerSide))) {
+    std::ostringstream m;
+    m << "dust.bombardment.bed_cell_m = " << cell_m << ": the bed of " << size_m
+      << " m would have more than " << kMaxBedCellsPerSide << " ground cells a side";
+    throw CaseError(m.str());
+  }
+  n_ = std::max(1L, long(per_side));
   cell_ = size_m / double(n_);
   x0_ = cx - 0.5 * size_m;
   y0_ = cy - 0.5 * size_m;
