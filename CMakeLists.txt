@@ -15,19 +15,30 @@ option(DUSTWAKE_BUILD_BENCH "Build the benchmarks in bench/ (needs Google Benchm
 option(DUSTWAKE_BUILD_EXAMPLES "Build the C (and Fortran) frame-loop examples" ON)
 option(DUSTWAKE_BUILD_FORTRAN "Build the Fortran module and example if a Fortran compiler is found" ON)
 set(DUSTWAKE_SANITIZE "" CACHE STRING
-    "Sanitizers for every C and C++ target, as for -fsanitize= (e.g. address,undefined); the tests are then only the C API suite, label sanitize")
+    "Sanitizers for every C and C++ target, as for -fsanitize= (e.g. address,undefined); the tests are then only the C API's and the fuzz targets, label sanitize")
+option(DUSTWAKE_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz/ (clang, with DUSTWAKE_SANITIZE)" OFF)
 
 # Sanitizer builds (scripts/test_sanitizers.sh, run by scripts/test.sh, makes one with
 # clang): any report ends the process (-fno-sanitize-recover), so a test sees it as a
 # failure, not as a line in a log.
 if(DUSTWAKE_SANITIZE)
   set(_dw_san -fsanitize=${DUSTWAKE_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  if(DUSTWAKE_BUILD_FUZZERS)
+    if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+      message(FATAL_ERROR "DUSTWAKE_BUILD_FUZZERS needs clang (libFuzzer); configure with "
+                          "-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+    endif()
+    # Coverage feedback for libFuzzer from everything the fuzz target reaches.
+    list(APPEND _dw_san -fsanitize=fuzzer-no-link)
+  endif()
   if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     # At -O1 clang does not vectorise the `omp simd` loops and says so for each; no matter here.
     list(APPEND _dw_san -Wno-pass-failed)
   endif()
   add_compile_options("$<$<COMPILE_LANGUAGE:C,CXX>:${_dw_san}>")
   add_link_options("$<$<LINK_LANGUAGE:C,CXX>:-fsanitize=${DUSTWAKE_SANITIZE}>")
+elseif(DUSTWAKE_BUILD_FUZZERS)
+  message(FATAL_ERROR "DUSTWAKE_BUILD_FUZZERS needs DUSTWAKE_SANITIZE (e.g. address,undefined)")
 endif()
 
 include(GNUInstallDirs)

@@ -3,8 +3,9 @@ include(doctest)
 
 # A sanitizer build (DUSTWAKE_SANITIZE) tests only the C API, with the label sanitize: its
 # doctest suite (every entry point with NULL, NaN and out-of-range arguments among the rest),
-# the symbol check and the frame loops below. The sanitizers' options are compiled into the
-# test programs (sanitizer_options.cpp), so a report stops the run from ctest or by hand.
+# the symbol check and the frame loops below, and the fuzz targets (DUSTWAKE_BUILD_FUZZERS,
+# tests/fuzz/). The sanitizers' options are compiled into the test programs
+# (sanitizer_options.cpp), so a report stops the run from ctest or by hand.
 set(DUSTWAKE_CAPI_LABELS capi)
 if(DUSTWAKE_SANITIZE)
   set(DUSTWAKE_CAPI_LABELS capi sanitize)
@@ -18,6 +19,9 @@ if(DUSTWAKE_SANITIZE)
   # One label only: doctest_discover_tests flattens a list value into its property list.
   doctest_discover_tests(dustwake_capi_tests TEST_PREFIX "sanitize/"
                          PROPERTIES LABELS sanitize TIMEOUT 300)
+  if(DUSTWAKE_BUILD_FUZZERS)
+    add_subdirectory(fuzz)
+  endif()
 else()
 
 file(GLOB DUSTWAKE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp
