@@ -236,6 +236,9 @@ TEST_CASE("capi: a NULL handle is an error for every entry point and destroy(NUL
   CHECK(dw_sim_ledger(nullptr, &d, &d, &d, &d) == DW_ERR_NULL);
   CHECK(dw_sim_event_counts(nullptr, &i64, &i64, &i64) == DW_ERR_NULL);
   CHECK(dw_sim_dust_concentration(nullptr, 1.0, 1, d3, &d) == DW_ERR_NULL);
+  CHECK(dw_sim_event_count(nullptr, DW_EVENT_IMPACT, &i64) == DW_ERR_NULL);
+  CHECK(dw_sim_line_of_sight(nullptr, d3, 1, d3, 10.0, &d, &d) == DW_ERR_NULL);
+  CHECK(contains(dw_last_error(nullptr), "dw_sim_line_of_sight: sim is NULL"));
   CHECK(dw_sim_set_event_callback(nullptr, DW_EVENT_ALL, nullptr, nullptr) == DW_ERR_NULL);
   CHECK(contains(dw_last_error(nullptr), "dw_sim_set_event_callback"));
 }
@@ -320,6 +323,32 @@ TEST_CASE("capi: bad arguments return an error with a message and change nothing
   CHECK(dw_sim_dust_concentration(s, 1.0, 1, under, &d) == DW_ERR_ARGUMENT);
   CHECK(contains(dw_last_error(s), "below the ground"));
   CHECK(dw_sim_dust_concentration(s, 1.0, 1, nullptr, &d) == DW_ERR_NULL);
+  CHECK(dw_sim_dust_concentration(s, 1.0, std::numeric_limits<size_t>::max(), pt, &d) ==
+        DW_ERR_ARGUMENT);
+  CHECK(dw_sim_event_count(s, 0, &i64) == DW_ERR_ARGUMENT);
+  CHECK(dw_sim_event_count(s, DW_EVENT_ALL, &i64) == DW_ERR_ARGUMENT);  // a mask, not one kind
+  CHECK(contains(dw_last_error(s), "not one event kind"));
+
+  const double nan_eye[3] = {0.0, 0.0, kNaN};
+  CHECK(dw_sim_line_of_sight(s, nan_eye, 1, pt, 10.0, &d, &d) == DW_ERR_ARGUMENT);
+  CHECK(contains(dw_last_error(s), "eye_m[2]"));
+  const double inf_direction[3] = {-kInf, 0.0, 0.0};
+  CHECK(dw_sim_line_of_sight(s, pt, 1, inf_direction, 10.0, &d, &d) == DW_ERR_ARGUMENT);
+  CHECK(contains(dw_last_error(s), "directions[0]"));
+  CHECK(dw_sim_line_of_sight(s, pt, 1, pt, kNaN, &d, &d) == DW_ERR_ARGUMENT);
+  CHECK(contains(dw_last_error(s), "range_m"));
+  CHECK(dw_sim_line_of_sight(s, pt, 1, pt, 2e5, &d, &d) == DW_ERR_ARGUMENT);
+  CHECK(dw_sim_line_of_sight(s, pt, 1, pt, -1.0, &d, &d) == DW_ERR_ARGUMENT);
+  CHECK(dw_sim_line_of_sight(s, pt, std::numeric_limits<size_t>::max(), pt, 10.0, &d, &d) ==
+        DW_ERR_ARGUMENT);
+  CHECK(dw_sim_line_of_sight(s, pt, 1, nullptr, 10.0, &d, &d) == DW_ERR_NULL);
+
+  CHECK(dw_sim_step(s, -kInf) == DW_ERR_ARGUMENT);
+  CHECK(dw_sim_advance_to(s, kInf) == DW_ERR_ARGUMENT);
+  CHECK(dw_sim_set_rpm(s, 0, kNaN) == DW_ERR_ARGUMENT);
+  double inf_vel[3] = {kInf, 0, 0};
+  CHECK(dw_sim_set_hub_motion(s, 0, pos, inf_vel) == DW_ERR_ARGUMENT);
+  CHECK(contains(dw_last_error(s), "velocity_mps[0]"));
   CHECK(dw_sim_set_event_callback(s, 128, nullptr, nullptr) == DW_ERR_ARGUMENT);
 
   // None of it changed the handle: it steps exactly as one that never saw a bad call.
