@@ -568,6 +568,20 @@ TEST_CASE("capi: a rotor with trim_thrust_N is trimmed out of ground effect at c
   CHECK(deg < 12.0);
 }
 
+TEST_CASE("capi: a thrust the rotor cannot reach is a case error from the trim, not an internal error") {
+  // Regression (fuzzing, tests/fuzz/regression/trim_unreachable_thrust.toml): at 7 rpm the
+  // first collective estimate ran off to thousands of degrees and the wake integration
+  // failed, which came out as DW_ERR_INTERNAL.
+  const std::string slow =
+      "[run]\nthreads = 1\n[[rotor]]\nblades = 2\nradius_m = 2.0\nchord_m = 0.15\nrpm = 7.0\n"
+      "hub_m = [0.0, 0.0, 4.0]\ntrim_thrust_N = 2000.0\nstations = 10\n"
+      "[rotor.airfoil]\ncl_max = 0.4\n[wake]\nazimuth_step_deg = 45.0\nturns = 0.25\n";
+  dw_sim* sim = reinterpret_cast<dw_sim*>(0x1);
+  CHECK(dw_sim_create_from_string(slow.c_str(), &sim) == DW_ERR_CASE);
+  CHECK(sim == nullptr);
+  CHECK(contains(dw_last_error(nullptr), "dw_sim_create_from_string: trim: "));
+}
+
 TEST_CASE("capi: a case without dust has no clusters and a zero ledger") {
   Handle sim(rotor_case());
   size_t n = 9;

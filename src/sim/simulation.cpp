@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include <Eigen/LU>
 
@@ -132,7 +134,10 @@ struct Simulation::Impl {
     return l;
   }
 
-  // The collective for a thrust in uniform inflow, by secant steps from 8 deg.
+  // The collective for a thrust in uniform inflow, by secant steps from 8 deg, kept within
+  // the range of rotor.N.collective_deg: for a thrust the rotor cannot give (too slow, or
+  // stalled) the secant ran off to thousands of degrees, and the trim's first step to a
+  // failed wake integration instead of a trim that does not converge.
   double initial_collective(std::size_t r, double thrust) {
     double a = 8.0 * kDeg, b = 9.0 * kDeg;
     double fa = uniform_inflow_loads(r, a).thrust_N - thrust;
@@ -142,7 +147,7 @@ struct Simulation::Impl {
       const double next = b - fb * (b - a) / (fb - fa);
       a = b;
       fa = fb;
-      b = next;
+      b = std::clamp(next, -20.0 * kDeg, 40.0 * kDeg);
     }
     return a;
   }
@@ -517,7 +522,16 @@ std::vector<double> trim_collectives_out_of_ground_effect(const Case& c, double 
   const long per_rev = std::lround(sim.revolution_period() / sim.dt());
   for (int rev = 0; rev < int(max_revolutions); ++rev) {
     if (should_stop && should_stop()) return out;
-    for (long k = 0; k < per_rev; ++k) sim.step();
+    try {
+      for (long k = 0; k < per_rev; ++k) sim.step();
+    } catch (const CaseError&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      // The wake integration failed at a collective the trim chose: the case cannot be
+      // trimmed, which is a case error (as one that does not converge), not an engine bug.
+      throw CaseError("trim: revolution " + std::to_string(rev + 1) +
+                      " out of ground effect failed: " + e.what());
+    }
     history.push_back(sim.revolution_mean());
     if (history.size() < std::size_t(kWindow) + 1) continue;  // let the start-up pass
     bool converged = true;
