@@ -1,6 +1,30 @@
 find_package(doctest REQUIRED)
 include(doctest)
 
+# A sanitizer build (DUSTWAKE_SANITIZE) tests only the C API, with the label sanitize: its
+# doctest suite (every entry point with NULL, NaN and out-of-range arguments among the rest),
+# the symbol check and the coupling examples below, and the fuzz targets (DUSTWAKE_BUILD_FUZZERS,
+# tests/fuzz/). The sanitizers' options are compiled into the test programs
+# (sanitizer_options.cpp), so a report stops the run from ctest or by hand.
+set(DUSTWAKE_CAPI_LABELS capi)
+if(DUSTWAKE_SANITIZE)
+  set(DUSTWAKE_CAPI_LABELS capi sanitize)
+  add_executable(dustwake_capi_tests test_main.cpp test_capi.cpp test_capi_state.cpp
+                 sanitizer_options.cpp)
+  target_include_directories(dustwake_capi_tests PRIVATE ${PROJECT_SOURCE_DIR}/src
+                             ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(dustwake_capi_tests PRIVATE ${DUSTWAKE_WARNINGS})
+  target_compile_definitions(dustwake_capi_tests PRIVATE DUSTWAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(dustwake_capi_tests PRIVATE dustwake dustwake_c doctest::doctest
+                        OpenMP::OpenMP_CXX)
+  # One label only: doctest_discover_tests flattens a list value into its property list.
+  doctest_discover_tests(dustwake_capi_tests TEST_PREFIX "sanitize/"
+                         PROPERTIES LABELS sanitize TIMEOUT 300)
+  if(DUSTWAKE_BUILD_FUZZERS)
+    add_subdirectory(fuzz)
+  endif()
+else()
+
 file(GLOB DUSTWAKE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp)
 add_executable(dustwake_tests ${DUSTWAKE_TEST_SOURCES})
@@ -55,12 +79,14 @@ foreach(_example IN LISTS _example_names)
                        FIXTURES_REQUIRED dustwake_installed)
 endforeach()
 
+endif()  # the whole suite, not in a sanitizer build
+
 # The C API's library exports only dw_* symbols, and all that dustwake.h declares.
 add_test(NAME capi_symbols
   COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBRARY=$<TARGET_FILE:dustwake_c>
           -DHEADER=${PROJECT_SOURCE_DIR}/capi/dustwake.h
           -P ${CMAKE_CURRENT_SOURCE_DIR}/capi/check_symbols.cmake)
-set_tests_properties(capi_symbols PROPERTIES LABELS capi TIMEOUT 60)
+set_tests_properties(capi_symbols PROPERTIES LABELS "${DUSTWAKE_CAPI_LABELS}" TIMEOUT 60)
 
 # The Fortran module binds every function of dustwake.h (and nothing else).
 add_test(NAME capi_fortran_coverage
@@ -76,12 +102,12 @@ set_tests_properties(capi_fortran_coverage PROPERTIES LABELS capi TIMEOUT 60)
 if(DUSTWAKE_BUILD_EXAMPLES)
   add_test(NAME capi_c_coupling
     COMMAND c_coupling ${PROJECT_SOURCE_DIR}/examples/landing_approach.toml 1.5)
-  set_tests_properties(capi_c_coupling PROPERTIES LABELS capi TIMEOUT 300
+  set_tests_properties(capi_c_coupling PROPERTIES LABELS "${DUSTWAKE_CAPI_LABELS}" TIMEOUT 300
                        FAIL_REGULAR_EXPRESSION "nan|NaN")
   if(DUSTWAKE_HAVE_FORTRAN)
     add_test(NAME capi_fortran_coupling
       COMMAND fortran_coupling ${PROJECT_SOURCE_DIR}/examples/landing_approach.toml 1.5)
-    set_tests_properties(capi_fortran_coupling PROPERTIES LABELS capi TIMEOUT 300
+    set_tests_properties(capi_fortran_coupling PROPERTIES LABELS "${DUSTWAKE_CAPI_LABELS}" TIMEOUT 300
                          FAIL_REGULAR_EXPRESSION "nan|NaN")
   endif()
   add_test(NAME cpp_embed COMMAND cpp_embed ${PROJECT_SOURCE_DIR}/examples/frame_loop.toml 2)

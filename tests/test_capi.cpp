@@ -236,6 +236,9 @@ TEST_CASE("capi: a NULL handle is an error for every entry point and destroy(NUL
   CHECK(dw_sim_ledger(nullptr, &d, &d, &d, &d) == DW_ERR_NULL);
   CHECK(dw_sim_event_counts(nullptr, &i64, &i64, &i64) == DW_ERR_NULL);
   CHECK(dw_sim_dust_concentration(nullptr, 1.0, 1, d3, &d) == DW_ERR_NULL);
+  CHECK(dw_sim_event_count(nullptr, DW_EVENT_IMPACT, &i64) == DW_ERR_NULL);
+  CHECK(dw_sim_line_of_sight(nullptr, d3, 1, d3, 10.0, &d, &d) == DW_ERR_NULL);
+  CHECK(contains(dw_last_error(nullptr), "dw_sim_line_of_sight: sim is NULL"));
   CHECK(dw_sim_set_event_callback(nullptr, DW_EVENT_ALL, nullptr, nullptr) == DW_ERR_NULL);
   CHECK(contains(dw_last_error(nullptr), "dw_sim_set_event_callback"));
 }
@@ -320,6 +323,32 @@ TEST_CASE("capi: bad arguments return an error with a message and change nothing
   CHECK(dw_sim_dust_concentration(s, 1.0, 1, under, &d) == DW_ERR_ARGUMENT);
   CHECK(contains(dw_last_error(s), "below the ground"));
   CHECK(dw_sim_dust_concentration(s, 1.0, 1, nullptr, &d) == DW_ERR_NULL);
+  CHECK(dw_sim_dust_concentration(s, 1.0, std::numeric_limits<size_t>::max(), pt, &d) ==
+        DW_ERR_ARGUMENT);
+  CHECK(dw_sim_event_count(s, 0, &i64) == DW_ERR_ARGUMENT);
+  CHECK(dw_sim_event_count(s, DW_EVENT_ALL, &i64) == DW_ERR_ARGUMENT);  // a mask, not one kind
+  CHECK(contains(dw_last_error(s), "not one event kind"));
+
+  const double nan_eye[3] = {0.0, 0.0, kNaN};
+  CHECK(dw_sim_line_of_sight(s, nan_eye, 1, pt, 10.0, &d, &d) == DW_ERR_ARGUMENT);
+  CHECK(contains(dw_last_error(s), "eye_m[2]"));
+  const double inf_direction[3] = {-kInf, 0.0, 0.0};
+  CHECK(dw_sim_line_of_sight(s, pt, 1, inf_direction, 10.0, &d, &d) == DW_ERR_ARGUMENT);
+  CHECK(contains(dw_last_error(s), "directions[0]"));
+  CHECK(dw_sim_line_of_sight(s, pt, 1, pt, kNaN, &d, &d) == DW_ERR_ARGUMENT);
+  CHECK(contains(dw_last_error(s), "range_m"));
+  CHECK(dw_sim_line_of_sight(s, pt, 1, pt, 2e5, &d, &d) == DW_ERR_ARGUMENT);
+  CHECK(dw_sim_line_of_sight(s, pt, 1, pt, -1.0, &d, &d) == DW_ERR_ARGUMENT);
+  CHECK(dw_sim_line_of_sight(s, pt, std::numeric_limits<size_t>::max(), pt, 10.0, &d, &d) ==
+        DW_ERR_ARGUMENT);
+  CHECK(dw_sim_line_of_sight(s, pt, 1, nullptr, 10.0, &d, &d) == DW_ERR_NULL);
+
+  CHECK(dw_sim_step(s, -kInf) == DW_ERR_ARGUMENT);
+  CHECK(dw_sim_advance_to(s, kInf) == DW_ERR_ARGUMENT);
+  CHECK(dw_sim_set_rpm(s, 0, kNaN) == DW_ERR_ARGUMENT);
+  double inf_vel[3] = {kInf, 0, 0};
+  CHECK(dw_sim_set_hub_motion(s, 0, pos, inf_vel) == DW_ERR_ARGUMENT);
+  CHECK(contains(dw_last_error(s), "velocity_mps[0]"));
   CHECK(dw_sim_set_event_callback(s, 128, nullptr, nullptr) == DW_ERR_ARGUMENT);
 
   // None of it changed the handle: it steps exactly as one that never saw a bad call.
@@ -537,6 +566,20 @@ TEST_CASE("capi: a rotor with trim_thrust_N is trimmed out of ground effect at c
   CHECK(deg == expected.front());
   CHECK(deg > 3.0);
   CHECK(deg < 12.0);
+}
+
+TEST_CASE("capi: a thrust the rotor cannot reach is a case error from the trim, not an internal error") {
+  // Regression (fuzzing, tests/fuzz/regression/trim_unreachable_thrust.toml): at 7 rpm the
+  // first collective estimate ran off to thousands of degrees and the wake integration
+  // failed, which came out as DW_ERR_INTERNAL.
+  const std::string slow =
+      "[run]\nthreads = 1\n[[rotor]]\nblades = 2\nradius_m = 2.0\nchord_m = 0.15\nrpm = 7.0\n"
+      "hub_m = [0.0, 0.0, 4.0]\ntrim_thrust_N = 2000.0\nstations = 10\n"
+      "[rotor.airfoil]\ncl_max = 0.4\n[wake]\nazimuth_step_deg = 45.0\nturns = 0.25\n";
+  dw_sim* sim = reinterpret_cast<dw_sim*>(0x1);
+  CHECK(dw_sim_create_from_string(slow.c_str(), &sim) == DW_ERR_CASE);
+  CHECK(sim == nullptr);
+  CHECK(contains(dw_last_error(nullptr), "dw_sim_create_from_string: trim: "));
 }
 
 TEST_CASE("capi: a case without dust has no clusters and a zero ledger") {
