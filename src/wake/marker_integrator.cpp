@@ -5,6 +5,7 @@
 #include <sundials/sundials_context.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -38,9 +39,12 @@ struct MarkerIntegrator::Impl {
 
   void check(int flag, const char* what) {
     if (flag < 0) {
+      // ERKStepGetReturnFlagName returns a string it allocated with malloc: ours to free.
+      char* name = ERKStepGetReturnFlagName(flag);
+      const std::string flag_name = name ? name : "unknown flag";
+      std::free(name);
       throw std::runtime_error(std::string("wake marker integration: ") + what + " failed (" +
-                               ERKStepGetReturnFlagName(flag) + ")" +
-                               (last_error.empty() ? "" : ": " + last_error));
+                               flag_name + ")" + (last_error.empty() ? "" : ": " + last_error));
     }
   }
 
