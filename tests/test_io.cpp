@@ -553,6 +553,19 @@ TEST_CASE("spec table: a run shorter than a statement's time says so, n/a, never
   CHECK(at2.verdict == "pass");
 }
 
+TEST_CASE("spec table: one diameter cannot show larger particles staying lower: n/a") {
+  dustwake::Case c;
+  c.source = "synthetic";
+  c.rotors.emplace_back();
+  // 100 um alone, as in the default case: its one height "falls" trivially.
+  const dustwake::DustResult d = synthetic_dust({100}, {0.5}, {0.4}, 3.0);
+  const auto rows = direct_entrainment_statements(c, d);
+  CHECK(row_starting(rows, "Larger particles stay lower").verdict == "n/a");
+  // Two diameters can: 0.4 m at 100 um over 0.05 m at 500 um falls.
+  const auto two = direct_entrainment_statements(c, synthetic_dust({100, 500}, {0.5, 0.1}, {0.4, 0.05}, 3.0));
+  CHECK(row_starting(two, "Larger particles stay lower").verdict == "pass");
+}
+
 TEST_CASE("spec table: the same statements judged once the run reaches 3 s") {
   dustwake::Case c;
   c.source = "synthetic";

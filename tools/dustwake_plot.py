@@ -861,11 +861,12 @@ class Judge:
             previous = h
         what = ("Larger particles stay lower (mean height of the mobilised at 3 s falls with "
                 "diameter from 10 um up)")
-        if heights and missing:
+        # An ordering needs two diameters at least: one alone "falls" trivially.
+        if len(heights) >= 2 and missing:
             rows.append((H, what, "falls", "run shorter than 3 s", "n/a"))
         else:
-            rows.append((H, what, "falls", ", ".join(heights), verdict(falling)) if heights
-                        else na(H, what, "falls"))
+            rows.append((H, what, "falls", ", ".join(heights), verdict(falling))
+                        if len(heights) >= 2 else na(H, what, "falls"))
         for um, lo, hi, what, paper, target, rule in (
                 (10, 3.0, 4.0, "10 um between 3 and 4 m at 3 s (under 5%)", "< 5%", 0.05, 0),
                 (10, 4.5, 5.0, "10 um between 4.5 and 5 m at 3 s (0.55%; pass within a factor 3)",

@@ -201,18 +201,21 @@ std::vector<SpecStatement> direct_entrainment_statements(const Case& c, const Du
   // Heights at 3 s (Figs. 17, 18).
   {
     std::ostringstream ours;
-    bool falling = true, any = false, reached = true;
+    bool falling = true, reached = true;
+    int classes = 0;
     double previous = INFINITY;
     for (double um : {10.0, 50.0, 100.0, 500.0, 1000.0}) {
       const int k = j.cls(um);
       if (k < 0) continue;
       const double h = j.history(k, "mean_height_m", 3.0);
-      ours << (any ? ", " : "") << um << " um: " << number(h, "m");
+      ours << (classes ? ", " : "") << um << " um: " << number(h, "m");
       reached = reached && std::isfinite(h);
       falling = falling && h < previous;
       previous = h;
-      any = true;
+      ++classes;
     }
+    // An ordering needs two diameters at least: one alone "falls" trivially.
+    const bool any = classes >= 2;
     const char* what = "Larger particles stay lower (mean height of the mobilised at 3 s falls "
                        "with diameter from 10 um up)";
     if (any && !reached) rows.push_back({what, "falls", shorter_than(3.0), "n/a"});
