@@ -71,6 +71,20 @@ void require_finite(double v, const char* name) {
   if (!std::isfinite(v)) fail(DW_ERR_ARGUMENT, std::string(name) + " = " + number(v) + " is not finite");
 }
 
+// A 3-vector argument: each component finite and, with a limit, |v[k]| <= limit (in `unit`).
+// Messages name the component, "name[k]".
+void require_vector3(const double* v, const char* name, double limit = INFINITY,
+                     const char* unit = "") {
+  require_pointer(v, name);
+  for (int k = 0; k < 3; ++k) {
+    const std::string component = std::string(name) + "[" + std::to_string(k) + "]";
+    require_finite(v[k], component.c_str());
+    if (std::abs(v[k]) > limit)
+      fail(DW_ERR_ARGUMENT, component + " = " + number(v[k]) + " " + unit +
+                                " is out of range [-" + number(limit) + ", " + number(limit) + "]");
+  }
+}
+
 // n points of 3 doubles: n x 3 must not overflow, and arrays are needed only when n > 0.
 void require_points(std::size_t n, const void* in, const char* in_name, const void* out,
                     const char* out_name) {
@@ -411,10 +425,8 @@ void advance_to(dw_sim& s, double target) {
   // loop through this API steps exactly as the C++ engine does.
   const std::string before = state_bytes(s, dustwake::StateSave::undisturbed);
   const double step_start = s.sim->time();
-  bool stopped = false;
-  try {
-    for (long k = 0; k < steps && !stopped; ++k) stopped = !internal_step(s);
-  } catch (...) {
+  // Puts the state of the call's start back; returns the time of the step that failed.
+  const auto undo = [&] {
     const double failed_at = s.sim->time();
     try {
       load_state_bytes(s, before);
@@ -423,16 +435,23 @@ void advance_to(dw_sim& s, double target) {
       fail(DW_ERR_NUMERICAL, "an internal step from t = " + number(failed_at) +
                                  " s failed and could not be undone");
     }
-    try {
-      throw;
-    } catch (const std::bad_alloc&) {
-      fail(DW_ERR_MEMORY, "out of memory in the internal step from t = " + number(failed_at) +
-                              " s; the call was undone (t = " + number(step_start) + " s)");
-    } catch (const std::exception& e) {
-      fail(DW_DISCARD, "the internal step from t = " + number(failed_at) + " s failed (" +
-                           e.what() + "); the call was undone (t = " + number(step_start) +
-                           " s): retry with a smaller dt_s or changed controls");
-    }
+    return failed_at;
+  };
+  bool stopped = false;
+  try {
+    for (long k = 0; k < steps && !stopped; ++k) stopped = !internal_step(s);
+  } catch (const std::bad_alloc&) {
+    const double failed_at = undo();
+    fail(DW_ERR_MEMORY, "out of memory in the internal step from t = " + number(failed_at) +
+                            " s; the call was undone (t = " + number(step_start) + " s)");
+  } catch (const std::exception& e) {
+    const double failed_at = undo();
+    fail(DW_DISCARD, "the internal step from t = " + number(failed_at) + " s failed (" +
+                         e.what() + "); the call was undone (t = " + number(step_start) +
+                         " s): retry with a smaller dt_s or changed controls");
+  } catch (...) {
+    undo();
+    throw;
   }
   if (stopped) {
     s.requested_s = s.sim->time();
@@ -583,18 +602,8 @@ dw_status dw_sim_set_hub_motion(dw_sim* sim, size_t rotor, const double position
                                 const double velocity_mps[3]) {
   return guard(sim, "dw_sim_set_hub_motion", Access::write, [&] {
     const std::size_t r = checked_rotor(*sim, rotor);
-    require_pointer(position_m, "position_m");
-    require_pointer(velocity_mps, "velocity_mps");
-    static const char* const p_names[] = {"position_m[0]", "position_m[1]", "position_m[2]"};
-    static const char* const v_names[] = {"velocity_mps[0]", "velocity_mps[1]", "velocity_mps[2]"};
-    for (int k = 0; k < 3; ++k) {
-      require_finite(position_m[k], p_names[k]);
-      require_finite(velocity_mps[k], v_names[k]);
-      // The range of rotor.N.hub_velocity_mps in a case.
-      if (std::abs(velocity_mps[k]) > 1000.0)
-        fail(DW_ERR_ARGUMENT, std::string(v_names[k]) + " = " + number(velocity_mps[k]) +
-                                  " m/s is out of range [-1000, 1000]");
-    }
+    require_vector3(position_m, "position_m");
+    require_vector3(velocity_mps, "velocity_mps", 1000.0, "m/s");  // rotor.N.hub_velocity_mps's range
     if (sim->held.ground.images && !(position_m[2] > 0.0))
       fail(DW_ERR_ARGUMENT, "position_m[2] = " + number(position_m[2]) +
                                 " m: with ground images the hub must be above the ground, z > 0");
@@ -618,22 +627,8 @@ dw_status dw_sim_set_hub_attitude(dw_sim* sim, size_t rotor, const double roll_p
                                   const double angular_velocity_rad_s[3]) {
   return guard(sim, "dw_sim_set_hub_attitude", Access::write, [&] {
     const std::size_t r = checked_rotor(*sim, rotor);
-    require_pointer(roll_pitch_yaw_deg, "roll_pitch_yaw_deg");
-    require_pointer(angular_velocity_rad_s, "angular_velocity_rad_s");
-    static const char* const a_names[] = {"roll_pitch_yaw_deg[0]", "roll_pitch_yaw_deg[1]",
-                                          "roll_pitch_yaw_deg[2]"};
-    static const char* const w_names[] = {"angular_velocity_rad_s[0]", "angular_velocity_rad_s[1]",
-                                          "angular_velocity_rad_s[2]"};
-    for (int k = 0; k < 3; ++k) {
-      require_finite(roll_pitch_yaw_deg[k], a_names[k]);
-      require_finite(angular_velocity_rad_s[k], w_names[k]);
-      if (std::abs(roll_pitch_yaw_deg[k]) > 360.0)
-        fail(DW_ERR_ARGUMENT, std::string(a_names[k]) + " = " + number(roll_pitch_yaw_deg[k]) +
-                                  " deg is out of range [-360, 360]");
-      if (std::abs(angular_velocity_rad_s[k]) > 100.0)
-        fail(DW_ERR_ARGUMENT, std::string(w_names[k]) + " = " + number(angular_velocity_rad_s[k]) +
-                                  " rad/s is out of range [-100, 100]");
-    }
+    require_vector3(roll_pitch_yaw_deg, "roll_pitch_yaw_deg", 360.0, "deg");
+    require_vector3(angular_velocity_rad_s, "angular_velocity_rad_s", 100.0, "rad/s");
     sim->sim->set_hub_attitude(
         r, sim->requested_s, {roll_pitch_yaw_deg[0], roll_pitch_yaw_deg[1], roll_pitch_yaw_deg[2]},
         {angular_velocity_rad_s[0], angular_velocity_rad_s[1], angular_velocity_rad_s[2]});
@@ -805,9 +800,7 @@ dw_status dw_sim_line_of_sight(const dw_sim* sim, const double* eye_m, size_t n,
                                const double* directions, double range_m, double* optical_depth,
                                double* transmittance) {
   return guard(sim, "dw_sim_line_of_sight", Access::read, [&] {
-    require_pointer(eye_m, "eye_m");
-    static const char* const eye_names[3] = {"eye_m[0]", "eye_m[1]", "eye_m[2]"};
-    for (int k = 0; k < 3; ++k) require_finite(eye_m[k], eye_names[k]);
+    require_vector3(eye_m, "eye_m");
     if (eye_m[2] < 0.0)
       fail(DW_ERR_ARGUMENT, "eye_m[2] = " + number(eye_m[2]) + " m: the eye must not be below the ground");
     require_finite(range_m, "range_m");

@@ -531,16 +531,7 @@ std::string DustCloud::save_state() const {
 }
 
 void DustCloud::load_state(const std::string& bytes) {
-  const std::string before = save_state();  // to put back if `bytes` turn out damaged
-  try {
-    io::StateReader r(bytes.data(), bytes.size(), "dust state");
-    impl_->transfer_state(r);
-    r.finish();
-  } catch (...) {
-    io::StateReader back(before.data(), before.size(), "dust state");
-    impl_->transfer_state(back);
-    throw;
-  }
+  io::load_all_or_nothing(*impl_, bytes, save_state(), "dust state");
 }
 const ClusterStore& DustCloud::clusters() const { return impl_->cloud.store; }
 const std::vector<SizeClass>& DustCloud::size_classes() const { return impl_->cloud.classes; }

@@ -188,4 +188,21 @@ class StateReader {
   std::string what_;
 };
 
+/// Loads `bytes` into `object` (anything with transfer_state) all or nothing: if they turn
+/// out damaged, `before` (the object's own state, saved first) is loaded back and the
+/// StateError goes on. `what` names the bytes in messages.
+template <class Object>
+void load_all_or_nothing(Object& object, const std::string& bytes, const std::string& before,
+                         const std::string& what) {
+  try {
+    StateReader r(bytes.data(), bytes.size(), what);
+    object.transfer_state(r);
+    r.finish();
+  } catch (...) {
+    StateReader back(before.data(), before.size(), what);
+    object.transfer_state(back);
+    throw;
+  }
+}
+
 }  // namespace dustwake::io

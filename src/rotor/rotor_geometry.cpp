@@ -47,7 +47,7 @@ void RotorGeometry::set_attitude(double t_ref, const Eigen::Matrix3d& attitude, 
   t_attitude_ = t_ref;
   attitude_ref_ = attitude;
   attitude_rate_ = rate;
-  level_ = attitude == Eigen::Matrix3d::Identity() && rate == Vec3::Zero();
+  level_ = is_level();
 }
 
 // A constant angular velocity turns the frame about a fixed axis: R(t) = exp([w] dt) R_ref.

@@ -64,7 +64,9 @@ class RotorGeometry {
   void set_attitude(double t_ref, const Eigen::Matrix3d& attitude, const Vec3& rate);
   Eigen::Matrix3d attitude(double t) const;  ///< hub frame -> case frame at time t
   Vec3 attitude_rate() const { return attitude_rate_; }  ///< rad/s, case frame
-  Vec3 shaft_axis(double t) const { return attitude(t).col(2); }  ///< unit, case frame
+  Vec3 shaft_axis(double t) const {  ///< unit, case frame
+    return level_ ? Vec3::UnitZ() : Vec3(attitude(t).col(2));
+  }
 
   /// The kinematics that set_rpm() and set_hub_motion() change (io/state_archive.hpp).
   template <class Archive>
@@ -72,7 +74,7 @@ class RotorGeometry {
     a(spec_.rpm, omega_, t_hub_, t_psi_, psi_ref_, hub_ref_, hub_velocity_, t_attitude_,
       attitude_rate_);
     for (int i = 0; i < 9; ++i) a(attitude_ref_.data()[i]);
-    a(level_);
+    level_ = is_level();
   }
 
  private:
@@ -85,7 +87,11 @@ class RotorGeometry {
   double t_attitude_ = 0.0;
   Eigen::Matrix3d attitude_ref_ = Eigen::Matrix3d::Identity();
   Vec3 attitude_rate_ = Vec3::Zero();
-  bool level_ = true;  // attitude identity and no rate: the case's kinematics, bit for bit
+  // Attitude identity and no rate: the case's kinematics, bit for bit (cached: point() is hot).
+  bool level_ = true;
+  bool is_level() const {
+    return attitude_ref_ == Eigen::Matrix3d::Identity() && attitude_rate_ == Vec3::Zero();
+  }
   std::vector<double> node_r_, panel_r_, panel_dr_;
 };
 

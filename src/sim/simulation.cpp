@@ -397,13 +397,12 @@ struct Simulation::Impl {
       a.tag("ROTR");
       a(*geometry[r], *wakes[r]);
     }
-    const auto sizes = [&] { return std::make_pair(collective.size(), sections.size()); };
-    const auto before = sizes();
     a.tag("LOAD");
     a(collective, sections, loads, trim, revolution_sum, revolution_mean);
-    if (sizes() != before || loads.size() != geometry.size() || trim.size() != geometry.size() ||
-        revolution_sum.size() != geometry.size() || revolution_mean.size() != geometry.size())
-      throw StateError("simulation state: its per-rotor lists do not match the case's rotors");
+    for (std::size_t n : {collective.size(), sections.size(), loads.size(), trim.size(),
+                          revolution_sum.size(), revolution_mean.size()})
+      if (n != geometry.size())
+        throw StateError("simulation state: its per-rotor lists do not match the case's rotors");
     for (std::size_t r = 0; r < sections.size(); ++r) {
       bool fits = sections[r].size() == std::size_t(geometry[r]->blades());
       for (const auto& blade : sections[r]) fits = fits && blade.size() == std::size_t(geometry[r]->panels());
@@ -453,16 +452,7 @@ std::string Simulation::save_state(StateSave how) const {
 
 void Simulation::load_state(const std::string& bytes) {
   // To put back if `bytes` turn out damaged (loading it restarts the integrator, as any load).
-  const std::string before = save_state(StateSave::undisturbed);
-  try {
-    io::StateReader r(bytes.data(), bytes.size(), "simulation state");
-    impl_->transfer_state(r);
-    r.finish();
-  } catch (...) {
-    io::StateReader back(before.data(), before.size(), "simulation state");
-    impl_->transfer_state(back);
-    throw;
-  }
+  io::load_all_or_nothing(*impl_, bytes, save_state(StateSave::undisturbed), "simulation state");
 }
 std::size_t Simulation::rotor_count() const { return impl_->geometry.size(); }
 

@@ -1,0 +1,16 @@
+# dw_api_functions(HEADER OUT): the names of the functions dustwake.h declares with DW_API, in
+# OUT. Fails when it finds fewer than 10 (the pattern would then be stale, not the header).
+function(dw_api_functions header out)
+  file(READ ${header} text)
+  string(REGEX MATCHALL "DW_API[^;(]*[ *](dw_[a-z0-9_]+)[ ]*\\(" declarations "${text}")
+  set(names)
+  foreach(d IN LISTS declarations)
+    string(REGEX MATCH "(dw_[a-z0-9_]+)[ ]*\\($" _ "${d}")
+    list(APPEND names ${CMAKE_MATCH_1})
+  endforeach()
+  list(LENGTH names n)
+  if(n LESS 10)
+    message(FATAL_ERROR "found only ${n} DW_API declarations in ${header}: the pattern is stale")
+  endif()
+  set(${out} ${names} PARENT_SCOPE)
+endfunction()
