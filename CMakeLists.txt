@@ -68,8 +68,18 @@ list(FILTER DUSTWAKE_SOURCES EXCLUDE REGEX "/src/cli/")
 # sum keeps its scalar loop for now: the hover and ground-effect regression tests sit inside
 # the free wake's run-to-run scatter, and the new summation order alone moves the hover trim
 # to its other solution (7.56 instead of 7.89 deg); they need longer averages first.
-set_source_files_properties(src/field/tree_field.cpp PROPERTIES
+# src/field/direct_kernel.cpp holds the vectorised direct sum; make_direct_sum_field keeps
+# the scalar loop of src/field/direct_sum.cpp (compiled without the options, and kept as
+# the reference for tests and benchmarks) until those tests are refitted.
+set_source_files_properties(src/field/tree_field.cpp src/field/direct_kernel.cpp PROPERTIES
                             COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+# The vectorised loops are multi-versioned (target_clones: AVX-512, AVX2, baseline), so the
+# default flags run on any x86-64 machine. -march=native tunes the whole build for the
+# machine it is built on, which then may not run elsewhere: an option, off by default.
+option(DUSTWAKE_NATIVE "Compile for the build machine's processor (-march=native)" OFF)
+if(DUSTWAKE_NATIVE)
+  add_compile_options("$<$<COMPILE_LANGUAGE:C,CXX>:-march=native>")
+endif()
 # The engine is compiled once, into an object library that both shared libraries take: the
 # C++ library dustwake (which exports its C++ symbols) and the C API's dustwake_c (which
 # exports only dw_*).

@@ -1,8 +1,12 @@
-// Direct Biot-Savart sum: every point against every segment. O(points x segments); the inner
-// loop runs over the structure-of-arrays segments so that the compiler vectorises it.
+// Direct Biot-Savart sum: every point against every segment, O(points x segments), as a
+// plain loop over VortexSegments. This is the scalar reference of the vectorised sum
+// (direct_kernel.cpp). It stays scalar because this file is compiled without
+// -fno-math-errno -fno-trapping-math (see CMakeLists.txt): GCC cannot vectorise the kernel's
+// sqrt and selects here, whatever the `omp simd` below asks.
 #include <omp.h>
 
 #include "dustwake/velocity_field.hpp"
+#include "field/direct_kernel.hpp"
 #include "field/segment_kernel.hpp"
 #include "field/vortex_segments.hpp"
 
@@ -43,12 +47,7 @@ class DirectSumField final : public VelocityField {
   explicit DirectSumField(const field::VortexSegments& s) : s_(s) {}
 
   void induced_velocity(const double* points, std::size_t n, double* velocity) const override {
-    // Points are independent and each sums its segments in a fixed order: the result does
-    // not depend on the thread count.
-#pragma omp parallel for schedule(static)
-    for (long long i = 0; i < static_cast<long long>(n); ++i) {
-      sum_segments(points[3 * i], points[3 * i + 1], points[3 * i + 2], s_, velocity + 3 * i);
-    }
+    field::direct_sum_scalar(s_, points, n, velocity);
   }
 
  private:
@@ -56,6 +55,24 @@ class DirectSumField final : public VelocityField {
 };
 
 }  // namespace
+
+namespace field {
+
+void direct_sum_scalar(const VortexSegments& s, const double* points, std::size_t n,
+                       double* velocity) {
+  // Points are independent and each sums its segments in a fixed order: the result does
+  // not depend on the thread count.
+#pragma omp parallel for schedule(static)
+  for (long long i = 0; i < static_cast<long long>(n); ++i) {
+    sum_segments(points[3 * i], points[3 * i + 1], points[3 * i + 2], s, velocity + 3 * i);
+  }
+}
+
+std::unique_ptr<VelocityField> make_reference_direct_field(const VortexSegments& segments) {
+  return std::make_unique<DirectSumField>(segments);
+}
+
+}  // namespace field
 
 std::unique_ptr<VelocityField> make_direct_sum_field(const field::VortexSegments& segments) {
   return std::make_unique<DirectSumField>(segments);

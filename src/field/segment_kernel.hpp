@@ -20,17 +20,16 @@ namespace dustwake::field {
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// Adds to (u, v, w) the velocity at P = (px, py, pz) induced by the segment A -> B.
-/// gamma_over_4pi = Gamma / (4 pi) in m^2/s; rc4 = r_c^4 in m^4 (r_c > 0 core radius);
-/// inv_l2 = 1 / |B - A|^2 (0 for a degenerate segment).
-/// Finite everywhere: zero on the segment and its line, smooth through the core.
-inline void add_segment_velocity(double px, double py, double pz, double ax, double ay,
-                                 double az, double bx, double by, double bz,
-                                 double gamma_over_4pi, double rc4, double inv_l2, double& u,
-                                 double& v, double& w) {
+/// add_segment_velocity (below) with the segment vector L = B - A given as (lx, ly, lz): the
+/// vectorised direct sum (direct_kernel.cpp) computes it once per segment, not once per
+/// segment and point. Given L = B - A, the arithmetic is add_segment_velocity's, operation
+/// for operation.
+inline void add_segment_velocity_l(double px, double py, double pz, double ax, double ay,
+                                   double az, double bx, double by, double bz, double lx,
+                                   double ly, double lz, double gamma_over_4pi, double rc4,
+                                   double inv_l2, double& u, double& v, double& w) {
   const double r1x = px - ax, r1y = py - ay, r1z = pz - az;  // from A to P
   const double r2x = px - bx, r2y = py - by, r2z = pz - bz;  // from B to P
-  const double lx = bx - ax, ly = by - ay, lz = bz - az;     // segment vector
   const double cx = r1y * r2z - r1z * r2y;                   // r1 x r2
   const double cy = r1z * r2x - r1x * r2z;
   const double cz = r1x * r2y - r1y * r2x;
@@ -57,6 +56,18 @@ inline void add_segment_velocity(double px, double py, double pz, double ax, dou
   u += k * cx;
   v += k * cy;
   w += k * cz;
+}
+
+/// Adds to (u, v, w) the velocity at P = (px, py, pz) induced by the segment A -> B.
+/// gamma_over_4pi = Gamma / (4 pi) in m^2/s; rc4 = r_c^4 in m^4 (r_c > 0 core radius);
+/// inv_l2 = 1 / |B - A|^2 (0 for a degenerate segment).
+/// Finite everywhere: zero on the segment and its line, smooth through the core.
+inline void add_segment_velocity(double px, double py, double pz, double ax, double ay,
+                                 double az, double bx, double by, double bz,
+                                 double gamma_over_4pi, double rc4, double inv_l2, double& u,
+                                 double& v, double& w) {
+  add_segment_velocity_l(px, py, pz, ax, ay, az, bx, by, bz, bx - ax, by - ay, bz - az,
+                         gamma_over_4pi, rc4, inv_l2, u, v, w);
 }
 
 }  // namespace dustwake::field
