@@ -6,9 +6,11 @@ if(NOT benchmark_FOUND)
   return()
 endif()
 
-add_executable(dustwake_bench bench_tree_field.cpp)
+add_executable(dustwake_bench bench_tree_field.cpp bench_kernel.cpp)
 # The synthetic wake is the tests' (tests/helical_wake.hpp): benchmark and tests measure
 # the same thing.
 target_include_directories(dustwake_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(dustwake_bench PRIVATE ${DUSTWAKE_WARNINGS})
+# The FMA ceiling loop (bench_kernel.cpp) needs acc * x + y contracted into one FMA.
+set_source_files_properties(bench_kernel.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
 target_link_libraries(dustwake_bench PRIVATE dustwake benchmark::benchmark OpenMP::OpenMP_CXX)
