@@ -6,7 +6,7 @@ if(NOT benchmark_FOUND)
   return()
 endif()
 
-add_executable(dustwake_bench bench_tree_field.cpp bench_kernel.cpp)
+add_executable(dustwake_bench bench_tree_field.cpp bench_kernel.cpp bench_step.cpp)
 # The synthetic wake is the tests' (tests/helical_wake.hpp): benchmark and tests measure
 # the same thing.
 target_include_directories(dustwake_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
@@ -14,3 +14,14 @@ target_compile_options(dustwake_bench PRIVATE ${DUSTWAKE_WARNINGS})
 # The FMA ceiling loop (bench_kernel.cpp) needs acc * x + y contracted into one FMA.
 set_source_files_properties(bench_kernel.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
 target_link_libraries(dustwake_bench PRIVATE dustwake benchmark::benchmark OpenMP::OpenMP_CXX)
+
+# Smoke test (CTest label bench): the benchmarks build and run, at their smallest sizes and
+# one iteration each where they allow it. No time is asserted: timings belong in
+# bench/README.md, not in a test. About 10-20 s on 2 cores.
+if(DUSTWAKE_BUILD_TESTS)
+  add_test(NAME bench_smoke
+    COMMAND dustwake_bench
+            "--benchmark_filter=^(FmaCeiling/1/|Kernel/vec:[01]/wake:0/threads:1/|Tree/1000/30/|TreeBuild/6000/|Step/1000/1/|StepVsTurns/3/)"
+            --benchmark_min_time=0.01)
+  set_tests_properties(bench_smoke PROPERTIES LABELS bench TIMEOUT 120)
+endif()

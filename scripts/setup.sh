@@ -11,10 +11,11 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 # builds the Fortran module and example (the rest builds without it); python3-matplotlib
 # (with numpy) is for `dustwake plot` and `dustwake report` and their tests only. clang with
 # its sanitizer and libFuzzer runtimes (libclang-rt-14-dev) and its OpenMP (libomp-14-dev)
-# is for the sanitizer build only (scripts/test_sanitizers.sh).
+# is for the sanitizer build only (scripts/test_sanitizers.sh). libbenchmark-dev (Google
+# Benchmark) builds bench/, which the CTest bench_smoke (label bench) runs briefly.
 packages=(build-essential cmake libeigen3-dev libsundials-dev libboost-dev doctest-dev
           libtomlplusplus-dev gfortran python3-matplotlib clang libclang-rt-14-dev
-          libomp-14-dev)
+          libomp-14-dev libbenchmark-dev)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -42,5 +43,5 @@ else
   echo "setup: all build dependencies already installed"
 fi
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DDUSTWAKE_BUILD_BENCH=ON
 cmake --build build -j"$(nproc)"
