@@ -73,7 +73,7 @@ list(FILTER DUSTWAKE_SOURCES EXCLUDE REGEX "/src/cli/")
 # the reference for tests and benchmarks) until those tests are refitted.
 set_source_files_properties(src/field/tree_field.cpp src/field/direct_kernel.cpp PROPERTIES
                             COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
-# The vectorised loops are multi-versioned (target_clones: AVX-512, AVX2, baseline), so the
+# The vectorised loops are multi-versioned (target_clones: AVX2 and the baseline), so the
 # default flags run on any x86-64 machine. -march=native tunes the whole build for the
 # machine it is built on, which then may not run elsewhere: an option, off by default.
 option(DUSTWAKE_NATIVE "Compile for the build machine's processor (-march=native)" OFF)

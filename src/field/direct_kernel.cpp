@@ -3,9 +3,12 @@
 // This file is compiled with -fno-math-errno -fno-trapping-math (CMakeLists.txt): without
 // them GCC keeps the loop scalar, since a vector sqrt cannot set errno and both arms of the
 // kernel's selects may only be computed if no floating-point trap can be enabled. Neither
-// option changes a value. The loop is compiled for x86-64-v4 (AVX-512), AVX2 and the
-// baseline, picked at load time (GCC function multi-versioning), so the same binary runs on
-// any x86-64 machine; -march=native (DUSTWAKE_NATIVE) is only an option.
+// option changes a value. The loop is compiled for AVX2 and the baseline, picked at load time
+// (GCC function multi-versioning), so the same binary runs on any x86-64 machine;
+// -march=native (DUSTWAKE_NATIVE) is only an option. An AVX-512 clone (arch=x86-64-v4) was
+// measured and left out: 3.35 against 3.31 ns per interaction on one core of the 2-core Xeon
+// (Sapphire Rapids class) of bench/README.md. Each interaction takes three square roots and a
+// division, and the divider's throughput per element is the same at both widths.
 #include <omp.h>
 
 #include <cstdint>
@@ -45,7 +48,7 @@ namespace {
 // One point against all segments. No branch in the loop (the kernel's selects become
 // blends or masked moves), unit-stride aligned loads, no remainder loop (padding).
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+__attribute__((target_clones("avx2", "default")))
 #endif
 void sum_packed(double px, double py, double pz, const PackedSegments& s, double* out) {
   const std::size_t m = s.padded_size();

@@ -1,7 +1,7 @@
 // The direct Biot-Savart sum in two forms: the plain scalar loop over VortexSegments (the
 // reference that tests and benchmarks compare against) and the vectorised loop over
 // PackedSegments, which holds the per-segment constants once per field build, in aligned
-// arrays padded to whole 512-bit vectors.
+// arrays padded to whole 512-bit vectors (whatever width the loop is compiled for).
 //
 // Both evaluate the same kernel, segment_kernel.hpp (Katz & Plotkin eq. 10.115 with the
 // Vatistas n = 2 core by distance to the segment), operation for operation; only the order
