@@ -62,19 +62,24 @@ inline __attribute__((always_inline)) double fma_chains(long iterations, double 
   return r;
 }
 
+double fma128(long n, double s) { return fma_chains<v2d, 8>(n, s); }
+#if defined(__x86_64__)
 __attribute__((target("avx512f,fma"))) double fma512(long n, double s) {
   return fma_chains<v8d, 16>(n, s);
 }
 __attribute__((target("avx2,fma"))) double fma256(long n, double s) {
   return fma_chains<v4d, 12>(n, s);
 }
-double fma128(long n, double s) { return fma_chains<v2d, 8>(n, s); }
+#endif
 
-// Flops of one call with `iterations` on the widest path this processor runs, and the call.
+// Flops of one call with `iterations` on the widest path this processor runs, and the call
+// (elsewhere than x86-64: 2-lane vectors, which the compiler maps to what the target has).
 std::pair<double, double (*)(long, double)> widest_fma(long iterations) {
+#if defined(__x86_64__)
   if (__builtin_cpu_supports("avx512f")) return {double(iterations) * 16 * 8 * 2, fma512};
   if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
     return {double(iterations) * 12 * 4 * 2, fma256};
+#endif
   return {double(iterations) * 8 * 2 * 2, fma128};
 }
 
