@@ -63,14 +63,11 @@ file(GLOB_RECURSE DUSTWAKE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER DUSTWAKE_SOURCES EXCLUDE REGEX "/src/cli/")
 # The Biot-Savart loops vectorise only where sqrt need not set errno and both arms of the
 # kernel's selects may be computed (no floating-point traps are enabled): GCC otherwise keeps
-# them scalar (3.3 times slower with AVX2). Neither option changes a value (no reassociation);
-# only the vector reduction's order of summation differs from the scalar loop's. The direct
-# sum keeps its scalar loop for now: the hover and ground-effect regression tests sit inside
-# the free wake's run-to-run scatter, and the new summation order alone moves the hover trim
-# to its other solution (7.56 instead of 7.89 deg); they need longer averages first.
-# src/field/direct_kernel.cpp holds the vectorised direct sum; make_direct_sum_field keeps
-# the scalar loop of src/field/direct_sum.cpp (compiled without the options, and kept as
-# the reference for tests and benchmarks) until those tests are refitted.
+# them scalar (2.8 times slower with AVX2, bench/README.md). Neither option changes a value (no
+# reassociation); only the vector reduction's order of summation differs from the scalar
+# loop's. They are set on the two files whose loops need them: the direct sum
+# (direct_kernel.cpp) and the tree (tree_field.cpp). src/field/direct_sum.cpp, compiled
+# without them, keeps the plain scalar loop as the reference for tests and benchmarks.
 set_source_files_properties(src/field/tree_field.cpp src/field/direct_kernel.cpp PROPERTIES
                             COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 # The vectorised loops are multi-versioned (target_clones: AVX2 and the baseline), so the

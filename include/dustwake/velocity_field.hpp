@@ -22,8 +22,9 @@ class VelocityField {
   virtual void induced_velocity(const double* points, std::size_t n, double* velocity) const = 0;
 };
 
-/// The direct sum over all segments, parallel over points with OpenMP. The segments are
-/// referenced, not copied: they must outlive the field and not change while it is used.
+/// The direct sum over all segments, parallel over points with OpenMP, vectorised over the
+/// segments (src/field/direct_kernel.cpp). The field packs a copy of the segments when it is
+/// built (they need not outlive it); the sum does not depend on the thread count.
 std::unique_ptr<VelocityField> make_direct_sum_field(const field::VortexSegments& segments);
 
 /// The Barnes-Hut treecode (src/field/tree_field.cpp): an octree over the segments, built

@@ -56,11 +56,12 @@ void direct_sum_scalar(const VortexSegments& s, const double* points, std::size_
 void direct_sum_vectorised(const PackedSegments& s, const double* points, std::size_t n,
                            double* velocity);
 
-/// The scalar reference as a VelocityField (references the segments, as
-/// make_direct_sum_field does).
+/// The scalar reference as a VelocityField. It references the segments: they must outlive
+/// the field and not change while it is used.
 std::unique_ptr<VelocityField> make_reference_direct_field(const VortexSegments& segments);
 
-/// The vectorised direct sum as a VelocityField: packs a copy of the segments when built.
+/// The vectorised direct sum as a VelocityField (make_direct_sum_field): packs a copy of the
+/// segments when built.
 std::unique_ptr<VelocityField> make_vectorised_direct_field(const VortexSegments& segments);
 
 }  // namespace dustwake::field

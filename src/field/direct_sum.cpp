@@ -1,8 +1,10 @@
-// Direct Biot-Savart sum: every point against every segment, O(points x segments), as a
-// plain loop over VortexSegments. This is the scalar reference of the vectorised sum
-// (direct_kernel.cpp). It stays scalar because this file is compiled without
-// -fno-math-errno -fno-trapping-math (see CMakeLists.txt): GCC cannot vectorise the kernel's
-// sqrt and selects here, whatever the `omp simd` below asks.
+// Direct Biot-Savart sum: every point against every segment, O(points x segments).
+//
+// make_direct_sum_field is the vectorised sum of direct_kernel.cpp. This file keeps the plain
+// scalar loop over VortexSegments, the reference that tests and benchmarks compare the
+// vectorised one with: one point after the other, each summing add_segment_velocity over the
+// segments in order, compiled for the baseline only (no fused multiply-adds) and without
+// -fno-math-errno, so GCC keeps it scalar.
 #include <omp.h>
 
 #include "dustwake/velocity_field.hpp"
@@ -13,29 +15,14 @@
 namespace dustwake {
 namespace {
 
-// One point against all segments. Compiled twice, for AVX2 and for the baseline, and picked
-// at load time (GCC function multi-versioning): the same binary runs everywhere and uses
-// 4-wide vectors where the processor has them.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-__attribute__((target_clones("avx2", "default")))
-#endif
+// One point against all segments, in order.
 void sum_segments(double px, double py, double pz, const field::VortexSegments& s,
                   double* out) {
   const std::size_t m = s.size();
-  const double* ax = s.ax.data();
-  const double* ay = s.ay.data();
-  const double* az = s.az.data();
-  const double* bx = s.bx.data();
-  const double* by = s.by.data();
-  const double* bz = s.bz.data();
-  const double* g = s.gamma_over_4pi.data();
-  const double* rc4 = s.rc4.data();
-  const double* inv_l2 = s.inv_l2.data();
   double u = 0.0, v = 0.0, w = 0.0;
-#pragma omp simd reduction(+ : u, v, w)
   for (std::size_t j = 0; j < m; ++j) {
-    field::add_segment_velocity(px, py, pz, ax[j], ay[j], az[j], bx[j], by[j], bz[j], g[j],
-                                rc4[j], inv_l2[j], u, v, w);
+    field::add_segment_velocity(px, py, pz, s.ax[j], s.ay[j], s.az[j], s.bx[j], s.by[j],
+                                s.bz[j], s.gamma_over_4pi[j], s.rc4[j], s.inv_l2[j], u, v, w);
   }
   out[0] = u;
   out[1] = v;
@@ -75,7 +62,7 @@ std::unique_ptr<VelocityField> make_reference_direct_field(const VortexSegments&
 }  // namespace field
 
 std::unique_ptr<VelocityField> make_direct_sum_field(const field::VortexSegments& segments) {
-  return std::make_unique<DirectSumField>(segments);
+  return field::make_vectorised_direct_field(segments);
 }
 
 }  // namespace dustwake

@@ -25,8 +25,12 @@
 // copied into the batches' near lists (gathered), and takes the tree where their cost, in
 // direct-sum pairs, is under kTreeCostMargin of the direct sum's. The weights were fitted
 // to 24 timed evaluations (those three wakes and the synthetic one, theta 0.3 and 0.5) and
-// predict the measured speed-up within 10% where it is between 0.7 and 3; they assume the
-// direct sum's loop is vectorised as the tree's are (see CMakeLists.txt).
+// predict the measured speed-up within 10% where it is between 0.7 and 3. They assume the
+// direct sum's loop is vectorised as the tree's are, which it is since issue 6
+// (direct_kernel.cpp, the same AVX2 clone of the same kernel): measured then on one core,
+// 3.3 ns a pair for the direct sum (2e4 segments, bench/README.md) against the 3.2 ns the
+// weights were fitted with, and 3.8 ns a pair for the tree at theta = 0 (near pairs and their
+// gathering): within the machine's noise, so the weights stand unrefitted.
 #pragma once
 
 #include <cstddef>

@@ -83,7 +83,7 @@ struct Range {
 };
 
 // Each target of a batch against the gathered near segments, the direct sum's loop shape.
-// Compiled for AVX2 and the baseline, picked at load time (as in direct_sum.cpp).
+// Compiled for AVX2 and the baseline, picked at load time (as in direct_kernel.cpp).
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 __attribute__((target_clones("avx2", "default")))
 #endif
