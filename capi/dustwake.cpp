@@ -33,6 +33,7 @@
 #include "dustwake/state.hpp"
 #include "io/atomic_file.hpp"
 #include "io/state_archive.hpp"
+#include "sim/dust_air.hpp"
 
 namespace {
 
@@ -123,6 +124,7 @@ struct dw_sim {
   Case held;                         // the case with every collective held after the trim
   std::unique_ptr<Simulation> sim;
   std::unique_ptr<DustCloud> dust;   // null without [dust]
+  std::unique_ptr<dustwake::sim::DustAir> air;  // the dust's air velocity; with dust only
   double requested_s = 0.0;          // the caller's clock (dustwake.h, Time)
   bool failed = false;               // a step threw inside the engine: the state is half-stepped
   bool in_callback = false;
@@ -209,7 +211,10 @@ std::unique_ptr<dw_sim> make_sim(std::string text, std::string name,
   }
   s->held.ground_effect.reset();  // a sweep is a dustwake run feature, not a stepped simulation
   s->sim = std::make_unique<Simulation>(s->held);
-  if (s->held.dust) s->dust = std::make_unique<DustCloud>(s->held);
+  if (s->held.dust) {
+    s->dust = std::make_unique<DustCloud>(s->held);
+    s->air = std::make_unique<dustwake::sim::DustAir>(s->held);
+  }
   return s;
 }
 
@@ -286,7 +291,8 @@ void check_hubs_above_ground(const dw_sim& s, long steps) {
 
 // The handle's state (dustwake.h, State): a header that says which build and case it belongs
 // to, the held collectives and the requested time, then the engine's own states.
-constexpr std::uint32_t kStateFormat = 1;
+// Format 2 adds the dust's velocity grid (dust.velocity_grid) after the dust.
+constexpr std::uint32_t kStateFormat = 2;
 constexpr std::uint32_t kByteOrderMark = 0x01020304u;
 
 std::uint64_t fingerprint(const std::string& text) {  // FNV-1a, 64 bit
@@ -312,6 +318,9 @@ std::string state_bytes(const dw_sim& s, dustwake::StateSave how = dustwake::Sta
     fingerprint(s.case_text), held_collectives(s), std::max(s.requested_s, s.sim->time()),
     s.sim->save_state(how), bool(s.dust));
   if (s.dust) w(s.dust->save_state());
+  const bool has_grid = s.air && s.air->has_grid();
+  w(has_grid);
+  if (has_grid) w(s.air->save_state());
   return w.take();
 }
 
@@ -319,8 +328,8 @@ std::string state_bytes(const dw_sim& s, dustwake::StateSave how = dustwake::Sta
 struct StateParts {
   std::vector<double> collectives;
   double requested_s = 0.0;
-  std::string sim, dust;
-  bool has_dust = false;
+  std::string sim, dust, grid;
+  bool has_dust = false, has_grid = false;
 };
 
 StateParts read_state_parts(const char* data, std::size_t size, const std::string& what,
@@ -342,6 +351,8 @@ StateParts read_state_parts(const char* data, std::size_t size, const std::strin
   StateParts p;
   r(p.collectives, p.requested_s, p.sim, p.has_dust);
   if (p.has_dust) r(p.dust);
+  r(p.has_grid);
+  if (p.has_grid) r(p.grid);
   r.finish();
   return p;
 }
@@ -353,11 +364,21 @@ void load_parts(dw_sim& s, const StateParts& p, const std::string& what) {
   if (p.has_dust != bool(s.dust))
     throw dustwake::StateError(what + ": " + (p.has_dust ? "it has dust, this case none"
                                                          : "it has no dust, this case has"));
+  const bool has_grid = s.air && s.air->has_grid();
+  if (p.has_grid != has_grid)
+    throw dustwake::StateError(what + ": " + (p.has_grid ? "it has a dust velocity grid, this case none"
+                                                         : "it has no dust velocity grid, this case has"));
   const std::string sim_before = s.sim->save_state(dustwake::StateSave::undisturbed);
   s.sim->load_state(p.sim);
+  std::string dust_before;
   try {
-    if (s.dust) s.dust->load_state(p.dust);
+    if (s.dust) {
+      dust_before = s.dust->save_state();
+      s.dust->load_state(p.dust);
+    }
+    if (has_grid) s.air->load_state(p.grid);
   } catch (...) {
+    if (!dust_before.empty()) s.dust->load_state(dust_before);
     s.sim->load_state(sim_before);
     throw;
   }
@@ -374,12 +395,7 @@ void load_state_bytes(dw_sim& s, const std::string& bytes) {
 bool internal_step(dw_sim& s) {
   const dustwake::DustCounters before =
       s.dust ? s.dust->counters() : dustwake::DustCounters{};
-  if (s.dust) {
-    const Simulation& sim = *s.sim;
-    s.dust->step(sim.dt(), [&sim](const double* p, std::size_t n, double* v) {
-      sim.velocity(p, n, v);
-    });
-  }
+  if (s.dust) s.air->step(*s.dust, *s.sim);
   s.sim->step();
   if (!s.dust || !s.event_fn || s.event_mask == 0) return true;
   const dustwake::DustCounters& after = s.dust->counters();

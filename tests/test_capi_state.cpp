@@ -115,6 +115,51 @@ TEST_CASE("capi state: a checkpoint restored in a new handle reaches the same st
   CHECK(thrust_a == thrust_b);
 }
 
+TEST_CASE("capi state: with the dust's velocity grid a restored handle continues byte for byte") {
+  // Refreshed every 4 internal steps (at steps 0, 4, 8, ...): a checkpoint after 4 steps is
+  // taken just before a refresh, one after 5 steps between two, where the restored handle
+  // must interpolate the held samples of step 4 rather than sample anew.
+  const std::string grid = "[dust.velocity_grid]\nrefresh_steps = 4\nspacing_m = 1.0\n"
+                           "height_m = 3.0\n";
+  const std::string text = bombardment_case() + grid;
+  dustwake::testing::ScratchDir dir("capi_checkpoint_grid");
+  for (const double t1 : {0.05, 0.06}) {
+    CAPTURE(t1);
+    const std::string path = (dir.path / "grid.dwck").string();
+    Handle original(text);
+    advance(original, t1);
+    REQUIRE(dw_sim_save_checkpoint(original, path.c_str()) == DW_OK);
+    const auto at_t1 = state_of(original);
+    advance(original, 0.15);
+    const auto at_t2 = state_of(original);
+    dw_sim* raw = nullptr;
+    REQUIRE(dw_sim_create_from_checkpoint(path.c_str(), &raw) == DW_OK);
+    Handle restored(raw);
+    advance(restored, 0.15);
+    CHECK(state_of(restored) == at_t2);
+    // In memory too: roll the original back and run again.
+    REQUIRE(dw_sim_set_state(original, at_t1.data(), at_t1.size()) == DW_OK);
+    advance(original, 0.15);
+    CHECK(state_of(original) == at_t2);
+  }
+  // The dust moved in the grid's samples, not in the direct sum.
+  Handle with(text), without(bombardment_case());
+  advance(with, 0.06);
+  advance(without, 0.06);
+  size_t na = 0, nb = 0;
+  REQUIRE(dw_sim_cluster_count(with, &na) == DW_OK);
+  REQUIRE(dw_sim_cluster_count(without, &nb) == DW_OK);
+  std::vector<double> za(na), zb(nb);
+  REQUIRE(dw_sim_export_clusters(with, na, nullptr, nullptr, za.data(), nullptr, nullptr,
+                                 nullptr, nullptr, nullptr, nullptr) == DW_OK);
+  REQUIRE(dw_sim_export_clusters(without, nb, nullptr, nullptr, zb.data(), nullptr, nullptr,
+                                 nullptr, nullptr, nullptr, nullptr) == DW_OK);
+  double xa = 0.0, xb = 0.0;
+  for (double v : za) xa += v;
+  for (double v : zb) xb += v;
+  CHECK(xa != xb);
+}
+
 TEST_CASE("capi state: a trimmed rotor's checkpoint keeps the held collective without a new trim") {
   dustwake::testing::ScratchDir dir("capi_checkpoint_trim");
   const std::string path = (dir.path / "trim.dwck").string();

@@ -5,7 +5,9 @@
 // in metres here). A case without [dust] has no dust.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -91,6 +93,38 @@ struct MergeSettings {
   double velocity_bin_mps = 1.0;  ///< velocity_bin_mps: velocity cell edge, m/s, (0, 1000]
 };
 
+/// The most nodes dust.velocity_grid may have: 2e7 nodes hold 480 MB of samples.
+inline constexpr double kMaxVelocityGridNodes = 2e7;
+
+/// Cells of a velocity-grid edge `length_m` long at `spacing_m`: enough to reach its end (a
+/// millionth of a cell of slack, so that a length that is a whole number of cells does not
+/// get one more from rounding), at least 1.
+inline double velocity_grid_cells(double length_m, double spacing_m) {
+  return std::max(1.0, std::ceil(length_m / spacing_m - 1e-6));
+}
+
+/// dust.velocity_grid: the carrier's velocity (wind, wakes, blades and images, as
+/// Simulation::velocity gives it) sampled on a regular grid over the ground every
+/// refresh_steps steps and interpolated trilinearly to the points the dust asks for; points
+/// outside the grid get the direct evaluation. For the many-cluster case: a refresh costs one
+/// direct evaluation per node, so the grid pays when the clusters outnumber the nodes over the
+/// refresh_steps steps it is held. The table's presence switches it on (refresh_steps = 0
+/// turns it off again); without it the dust gets the direct evaluation at every point.
+struct VelocityGridSettings {
+  /// refresh_steps: steps between samplings, [0, 1e6]; the samples of a step k n hold over
+  /// steps k n .. k n + n - 1; 0 = off
+  long refresh_steps = 1;
+  double spacing_m = 0.5;           ///< spacing_m: horizontal node spacing, m, (0, 100]
+  double vertical_spacing_m = 0.25;  ///< vertical_spacing_m: vertical node spacing, m, (0, 100]
+  /// height_m: top of the grid, m, above the boundary-layer edge delta (its bottom layer, where
+  /// the bed clusters ask), at most 1e4; the top layer is the first at or above height_m
+  double height_m = 3.0;
+  /// half_width_m: half side of the grid's square around the bed centre, m, (0, 1e5]; absent =
+  /// half of dust.bed.size_m (required without a bed). The edge nodes are the first at or
+  /// beyond it.
+  std::optional<double> half_width_m;
+};
+
 struct DustSettings {
   std::vector<SizeBin> bins{SizeBin{}};  ///< dust.diameter_um (one bin) or [[dust.size_bin]]
   double density_kg_m3 = 2650.0;  ///< dust.density_kg_m3: grain density rho_p, (0, 2e4]
@@ -111,6 +145,8 @@ struct DustSettings {
   std::vector<std::array<double, 2>> track_points_m;
   std::optional<BombardmentSettings> bombardment;  ///< [dust.bombardment] (absent: none)
   std::optional<MergeSettings> merge;              ///< [dust.merge] (absent: no merging)
+  /// [dust.velocity_grid] (absent: the air velocity of every point is evaluated directly)
+  std::optional<VelocityGridSettings> velocity_grid;
   /// dust.events_window_s: [t0, t1], s: events inside it go to events.csv (absent: none)
   std::optional<std::array<double, 2>> events_window_s;
   long events_max_rows = 1000000;  ///< dust.events_max_rows: rows of events.csv, [1, 1e9]

@@ -512,7 +512,38 @@ MergeSettings read_dust_merge(const Reporter& rep, const toml::table* table) {
   return m;
 }
 
-DustSettings read_dust(const Reporter& rep, const toml::table* table) {
+// `delta`: the boundary-layer edge, the grid's bottom layer.
+VelocityGridSettings read_dust_velocity_grid(const Reporter& rep, const toml::table* table,
+                                             const std::optional<BedSettings>& bed,
+                                             double delta) {
+  Section s(rep, table, "dust.velocity_grid.", CaseTable::dust_velocity_grid);
+  VelocityGridSettings g;
+  g.refresh_steps = long(s.integer("refresh_steps", g.refresh_steps, closed(0, 1e6)));
+  g.spacing_m = s.number("spacing_m", g.spacing_m, left_open(0, 100));
+  g.vertical_spacing_m = s.number("vertical_spacing_m", g.vertical_spacing_m, left_open(0, 100));
+  g.height_m = s.number(
+      "height_m", g.height_m,
+      with_note(left_open(delta, 1e4), "above the boundary-layer edge, the grid's bottom"));
+  g.half_width_m = s.optional_number("half_width_m", left_open(0, 1e5));
+  if (!g.half_width_m && !bed)
+    s.fail_table("dust.velocity_grid: set half_width_m (there is no dust.bed whose square it "
+                 "would cover)");
+  const double half = g.half_width_m ? *g.half_width_m : 0.5 * bed->size_m;
+  const double side = velocity_grid_cells(2.0 * half, g.spacing_m) + 1.0;
+  const double nodes =
+      side * side * (velocity_grid_cells(g.height_m - delta, g.vertical_spacing_m) + 1.0);
+  if (nodes > kMaxVelocityGridNodes)
+    s.fail_table("dust.velocity_grid: spacing_m = " + format_number(g.spacing_m) +
+                 ", vertical_spacing_m = " + format_number(g.vertical_spacing_m) +
+                 " and height_m = " + format_number(g.height_m) + " over a half width of " +
+                 format_number(half) + " m make " + format_number(nodes) +
+                 " nodes; at most " + format_number(kMaxVelocityGridNodes) +
+                 " (a coarser spacing, a lower top or a smaller half_width_m)");
+  s.finish();
+  return g;
+}
+
+DustSettings read_dust(const Reporter& rep, const toml::table* table, double delta) {
   Section s(rep, table, "dust.", CaseTable::dust);
   DustSettings d;
   const std::optional<double> diameter = s.optional_number("diameter_um", kDiameterUm);
@@ -569,6 +600,8 @@ DustSettings read_dust(const Reporter& rep, const toml::table* table) {
     }
   }
   if (const toml::table* m = s.subtable("merge")) d.merge = read_dust_merge(rep, m);
+  if (const toml::table* g = s.subtable("velocity_grid"))
+    d.velocity_grid = read_dust_velocity_grid(rep, g, d.bed, delta);
   if (s.raw("events_window_s")) {
     const auto w = s.vec2("events_window_s", {0.0, 0.0}, closed(0, 1e6));
     if (w[1] < w[0]) s.fail_table("dust.events_window_s: the end must not be before the start");
@@ -635,7 +668,8 @@ Case parse_case(const std::string& toml_text, const std::vector<std::string>& ov
   c.output = read_output(rep, root.subtable("output"));
   if (const toml::table* sweep = root.subtable("ground_effect"))
     c.ground_effect = read_ground_effect(rep, sweep);
-  if (const toml::table* dust = root.subtable("dust")) c.dust = read_dust(rep, dust);
+  if (const toml::table* dust = root.subtable("dust"))
+    c.dust = read_dust(rep, dust, c.bl_thickness_m());
   c.visibility = read_visibility(rep, root.subtable("visibility"));
   root.finish();
   return c;

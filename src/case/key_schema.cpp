@@ -31,7 +31,8 @@ std::vector<Child> children_of(CaseTable table) {
               {"size_bin", CaseTable::dust_size_bin, true},
               {"cluster", CaseTable::dust_cluster, true},
               {"bombardment", CaseTable::dust_bombardment, false},
-              {"merge", CaseTable::dust_merge, false}};
+              {"merge", CaseTable::dust_merge, false},
+              {"velocity_grid", CaseTable::dust_velocity_grid, false}};
     default:
       return {};
   }
@@ -93,12 +94,14 @@ const std::vector<std::string>& case_table_keys(CaseTable table) {
       "turbulence",    "threshold_A",   "cohesion_beta",       "bed",
       "cluster",       "domain_top_m",  "domain_half_width_m", "output_times_s",
       "track_points_m", "bombardment",   "merge",         "events_window_s",
-      "events_max_rows"};
+      "events_max_rows", "velocity_grid"};
   static const std::vector<std::string> dust_bombardment{
       "mode",            "plastic_pressure_pa", "friction",   "restitution",
       "spawning",        "ejecta_clusters",     "bed_cell_m", "max_impacts_per_step"};
   static const std::vector<std::string> dust_merge{"budget", "per_cell_cap", "cell_size_m",
                                                    "velocity_bin_mps"};
+  static const std::vector<std::string> dust_velocity_grid{
+      "refresh_steps", "spacing_m", "vertical_spacing_m", "height_m", "half_width_m"};
   static const std::vector<std::string> dust_bed{"size_m",  "particles", "center_m",
                                                  "weights", "depth_m",   "packing"};
   static const std::vector<std::string> dust_size_bin{"diameter_um", "mass_fraction"};
@@ -124,6 +127,7 @@ const std::vector<std::string>& case_table_keys(CaseTable table) {
     case CaseTable::dust_cluster: return dust_cluster;
     case CaseTable::dust_bombardment: return dust_bombardment;
     case CaseTable::dust_merge: return dust_merge;
+    case CaseTable::dust_velocity_grid: return dust_velocity_grid;
     case CaseTable::visibility: return visibility;
   }
   return root;  // unreachable: every enumerator is handled above

@@ -16,7 +16,8 @@ namespace dustwake {
 /// The kinds of table a case contains. `root` is the document itself.
 enum class CaseTable {
   root, run, air, rotor, airfoil, wake, ground, output, ground_effect,
-  dust, dust_bed, dust_size_bin, dust_cluster, dust_bombardment, dust_merge, visibility
+  dust, dust_bed, dust_size_bin, dust_cluster, dust_bombardment, dust_merge, dust_velocity_grid,
+  visibility
 };
 
 /// The keys valid directly in a table of that kind (sub-table names included).

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "dustwake/dust_cloud.hpp"
+#include "sim/dust_air.hpp"
 #include "sim/dust_recorder.hpp"
 #include "sim/peak_memory.hpp"
 
@@ -363,12 +364,11 @@ RunResult run_case(const Case& c, const RunObserver& observer) {
   std::optional<GroundwashSampler> sampler;
   if (!c.rotors.empty()) sampler.emplace(held);
   const long n = steps_to(sim, c.run.duration_s);
-  // Dust moves in the carrier's velocity at the start of each step (one-way coupling).
+  // Dust moves in the carrier's velocity at the start of each step (one-way coupling),
+  // evaluated directly or interpolated from dust.velocity_grid (sim::DustAir).
   std::optional<DustCloud> dust;
   std::optional<sim::DustRecorder> recorder;
-  const AirVelocity air = [&sim](const double* p, std::size_t count, double* v) {
-    sim.velocity(p, count, v);
-  };
+  sim::DustAir air(held);
   if (held.dust) {
     dust.emplace(held);
     recorder.emplace(held, *dust);
@@ -383,7 +383,7 @@ RunResult run_case(const Case& c, const RunObserver& observer) {
       break;
     }
     std::vector<double> row{sim.time()};
-    if (dust) dust->step(sim.dt(), air);
+    if (dust) air.step(*dust, sim);
     sim.step();
     if (recorder) recorder->record(*dust);
     for (const RotorResult& r : sim.rotor_results())
