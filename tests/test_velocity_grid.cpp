@@ -301,8 +301,8 @@ TEST_CASE("velocity grid: the layout covers the bed's square from the boundary-l
   CHECK(l.nodes[1] == 25);
   CHECK(l.origin_m[0] == doctest::Approx(-6.0));
   CHECK(l.origin_m[2] == doctest::Approx(c.bl_thickness_m()));
-  // (2 - 0.2456) / 0.25 = 7.02 cells: 8 cells, the top layer at or above height_m.
-  CHECK(l.nodes[2] == 9);
+  // (2 - 0.2456) / 0.5 = 3.5 cells: 4 cells, the top layer at or above height_m.
+  CHECK(l.nodes[2] == 5);
   CHECK(l.origin_m[2] + double(l.nodes[2] - 1) * l.spacing_m[2] >= 2.0);
   const dustwake::Case w = dustwake::parse_case(
       grid_case("[dust.velocity_grid]\nhalf_width_m = 2.2\nspacing_m = 1.0\n"), {}, "grid.toml");

@@ -115,7 +115,7 @@ struct VelocityGridSettings {
   /// steps k n .. k n + n - 1; 0 = off
   long refresh_steps = 1;
   double spacing_m = 0.5;           ///< spacing_m: horizontal node spacing, m, (0, 100]
-  double vertical_spacing_m = 0.25;  ///< vertical_spacing_m: vertical node spacing, m, (0, 100]
+  double vertical_spacing_m = 0.5;  ///< vertical_spacing_m: vertical node spacing, m, (0, 100]
   /// height_m: top of the grid, m, above the boundary-layer edge delta (its bottom layer, where
   /// the bed clusters ask), at most 1e4; the top layer is the first at or above height_m
   double height_m = 3.0;

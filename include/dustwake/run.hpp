@@ -159,6 +159,8 @@ struct DustResult {
   double first_mobilised_s = -1.0;   ///< earliest lift-off of any class, -1 if none
   double max_speed_mps = 0.0;        ///< largest cluster speed at the end
   std::size_t live_clusters = 0;     ///< clusters in the domain at the end (tracers included)
+  std::size_t velocity_grid_nodes = 0;  ///< nodes of dust.velocity_grid (0: direct evaluation)
+  long velocity_grid_refreshes = 0;     ///< its samplings over the run
   /// The pilot's view (SPEC 6a, [visibility]) at each snapshot's time; empty when
   /// visibility.enabled is false or the case has neither a rotor nor visibility.eye_m.
   std::vector<PilotView> pilot_views;

@@ -127,6 +127,11 @@ JsonValue dust_json(const Case& c, const DustResult& d) {
   JsonValue& merge = j["merge"] = JsonValue::object();
   merge["groups"] = d.counters.merges;
   merge["clusters_removed"] = d.counters.merged_away;
+  if (d.velocity_grid_nodes > 0) {
+    JsonValue& grid = j["velocity_grid"] = JsonValue::object();
+    grid["nodes"] = d.velocity_grid_nodes;
+    grid["refreshes"] = d.velocity_grid_refreshes;
+  }
   j["output_times_s"] = number_array(c.dust->output_times_s);
   JsonValue& classes = j["classes"] = JsonValue::array();
   for (const DustClassResult& k : d.classes) {

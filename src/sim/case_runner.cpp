@@ -407,7 +407,13 @@ RunResult run_case(const Case& c, const RunObserver& observer) {
   res.steps = sim.steps();
   res.rhs_evaluations = sim.rhs_evaluations();
   res.wake = sim.wake_snapshot();
-  if (recorder) res.dust = recorder->finish(*dust);
+  if (recorder) {
+    res.dust = recorder->finish(*dust);
+    if (air.grid()) {
+      res.dust->velocity_grid_nodes = air.grid()->node_count();
+      res.dust->velocity_grid_refreshes = air.refreshes();
+    }
+  }
 
   if (c.ground_effect && !res.interrupted)
     res.ground_effect = run_sweep(held, *c.ground_effect, tracker, res.interrupted);
