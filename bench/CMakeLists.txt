@@ -1,5 +1,13 @@
 # Benchmarks (Google Benchmark), built with -DDUSTWAKE_BUILD_BENCH=ON where the library is
 # installed (Debian: libbenchmark-dev); without it the build goes on without them.
+
+# The dust velocity grid's accuracy and cost on the default case (a plain program: it runs a
+# real wake for a minute, too long to repeat as a benchmark).
+add_executable(velocity_grid_accuracy velocity_grid_accuracy.cpp)
+target_include_directories(velocity_grid_accuracy PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(velocity_grid_accuracy PRIVATE ${DUSTWAKE_WARNINGS})
+target_link_libraries(velocity_grid_accuracy PRIVATE dustwake OpenMP::OpenMP_CXX)
+
 find_package(benchmark CONFIG QUIET)
 if(NOT benchmark_FOUND)
   message(STATUS "dustwake: Google Benchmark not found, bench/ is not built")
