@@ -15,6 +15,7 @@
 
 #include "dustwake/case.hpp"
 #include "dustwake/dust_cloud.hpp"
+#include "dustwake/run.hpp"
 #include "dustwake/simulation.hpp"
 #include "dustwake/velocity_field.hpp"
 #include "helical_wake.hpp"
@@ -351,4 +352,23 @@ TEST_CASE("velocity grid: every key is range-checked, with the key, the value an
       grid_case(""), {"dust.velocity_grid.refresh_steps=4"}, "grid.toml");
   REQUIRE(c.dust->velocity_grid);
   CHECK(c.dust->velocity_grid->refresh_steps == 4);
+}
+
+TEST_CASE("velocity grid: run_case steps the dust through it and reports its nodes and refreshes") {
+  dustwake::Case c = dustwake::parse_case(grid_case(kGrid), {}, "grid.toml");
+  c.run.duration_s = 0.06;  // 6 steps of 11.8 ms (30 deg): refreshes at steps 0 and 3
+  const dustwake::RunResult with = dustwake::run_case(c);
+  REQUIRE(with.dust);
+  CHECK(with.dust->velocity_grid_nodes == 25 * 25 * 5);
+  CHECK(with.dust->velocity_grid_refreshes == 2);
+  // The same steps by hand through DustAir give the same dust.
+  Run r(grid_case(kGrid));
+  for (int k = 0; k < 6; ++k) r.step();
+  CHECK(r.dust.ledger().mobilised_kg == with.dust->ledger.mobilised_kg);
+  CHECK(r.dust.counters().entrainments == with.dust->counters.entrainments);
+  dustwake::Case off = dustwake::parse_case(grid_case(""), {}, "grid.toml");
+  off.run.duration_s = 0.06;
+  const dustwake::RunResult without = dustwake::run_case(off);
+  CHECK(without.dust->velocity_grid_nodes == 0);
+  CHECK(without.dust->velocity_grid_refreshes == 0);
 }
