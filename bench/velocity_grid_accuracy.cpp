@@ -4,6 +4,7 @@
 // refresh, of the direct evaluation and of the interpolation at N points. The numbers of
 // docs/architecture.md ("Dust velocity grid") come from this program.
 //
+//   cmake -B build -DDUSTWAKE_BUILD_BENCH=ON && cmake --build build --target velocity_grid_accuracy
 //   build/bench/velocity_grid_accuracy [steps [collective_deg]]
 //
 // steps: wake steps before measuring (default 255, 1.5 s, 10.6 turns: the 10-turn wake has

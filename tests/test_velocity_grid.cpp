@@ -258,6 +258,7 @@ TEST_CASE("velocity grid: a case without it, or with refresh_steps = 0, steps th
 
 TEST_CASE("velocity grid: the dust it moves does not depend on the thread count, and is close "
           "to the direct evaluation's") {
+  const int threads_before = omp_get_max_threads();
   Run one(grid_case(kGrid, 1)), two(grid_case(kGrid, 2)), direct(grid_case(""));
   for (int k = 0; k < 12; ++k) {
     omp_set_num_threads(1);
@@ -266,7 +267,7 @@ TEST_CASE("velocity grid: the dust it moves does not depend on the thread count,
     two.step();
     direct.step();
   }
-  omp_set_num_threads(1);
+  omp_set_num_threads(threads_before);
   CHECK(one.dust.save_state() == two.dust.save_state());
   CHECK(one.air.save_state() == two.air.save_state());
   // The grid moved the clusters, not the direct sum (the states differ), and close to it.
