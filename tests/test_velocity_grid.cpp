@@ -105,7 +105,8 @@ TEST_CASE("velocity grid: a linear field is interpolated to round-off, inside an
   std::uniform_real_distribution<double> ux(0.0, 1.0);
   std::vector<double> p;
   for (int i = 0; i < 500; ++i)
-    p.insert(p.end(), {-3.0 + 8 * 0.7 * ux(rng), 2.0 + 6 * 0.5 * ux(rng), 0.25 + 4 * 0.3 * ux(rng)});
+    p.insert(p.end(),
+             {-3.0 + 8 * 0.7 * ux(rng), 2.0 + 6 * 0.5 * ux(rng), 0.25 + 4 * 0.3 * ux(rng)});
   // The corners and faces of the box, exactly.
   p.insert(p.end(), {-3.0, 2.0, 0.25, -3.0 + 8 * 0.7, 2.0 + 6 * 0.5, 0.25 + 4 * 0.3,
                      -3.0 + 4 * 0.7, 2.0, 0.25 + 4 * 0.3});

@@ -109,7 +109,8 @@ void VelocityGrid::velocity(const double* points, std::size_t n, double* velocit
   }
   outside_points_.clear();
   for (std::size_t i = 0; i < n; ++i)
-    if (!inside_[i]) outside_points_.insert(outside_points_.end(), points + 3 * i, points + 3 * i + 3);
+    if (!inside_[i])
+      outside_points_.insert(outside_points_.end(), points + 3 * i, points + 3 * i + 3);
   last_outside_ = outside_points_.size() / 3;
   if (last_outside_ == 0) return;
   outside_velocity_.assign(outside_points_.size(), 0.0);
