@@ -48,7 +48,9 @@ TEST_CASE("bombardment modes: cluster mode against particle mode on the Bo105 10
   const dustwake::Case particle = dustwake::load_case_file(
       std::string(DUSTWAKE_SOURCE_DIR) + "/examples/bombardment_100um.toml", overrides);
   REQUIRE(particle.dust->bombardment->mode == dustwake::BombardmentMode::particle);
-  const std::vector<double> collective = dustwake::trim_collectives_out_of_ground_effect(particle);
+  // The paper's trimmed collective (SPEC 8.1), held: both modes see the same flow, so the
+  // comparison needs no trim of its own (a trim of this 10-turn wake costs 23 revolutions).
+  const std::vector<double> collective{8.08};
   const dustwake::Case p_case = held(particle, collective);
   dustwake::Case c_case = p_case;
   c_case.dust->bombardment->mode = dustwake::BombardmentMode::cluster;
