@@ -150,6 +150,12 @@ struct DustSettings {
   /// dust.events_window_s: [t0, t1], s: events inside it go to events.csv (absent: none)
   std::optional<std::array<double, 2>> events_window_s;
   long events_max_rows = 1000000;  ///< dust.events_max_rows: rows of events.csv, [1, 1e9]
+  /// dust.step_interval: wake steps per dust step, [1, 1000]. With n > 1 the dust steps once
+  /// every n wake steps (at steps 0, n, 2n, ...), by n dt, in the carrier's velocity at the
+  /// start of that step, held over it, as for n = 1: the relaxation (SPEC 3, Eq. 15) is exact
+  /// for a held flow at any dt, so what n changes is how often the flow is read. Between dust
+  /// steps the dust's clock leads the wake's by up to (n - 1) dt.
+  long step_interval = 1;
 };
 
 }  // namespace dustwake

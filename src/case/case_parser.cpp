@@ -608,6 +608,7 @@ DustSettings read_dust(const Reporter& rep, const toml::table* table, double del
     d.events_window_s = std::array<double, 2>{w[0], w[1]};
   }
   d.events_max_rows = long(s.integer("events_max_rows", d.events_max_rows, closed(1, 1e9)));
+  d.step_interval = long(s.integer("step_interval", d.step_interval, closed(1, 1000)));
   // Without a size given, the 100 um default class exists only where something uses it.
   if (!diameter && bins.empty() && !d.bed && d.track_points_m.empty()) d.bins.clear();
   s.finish();

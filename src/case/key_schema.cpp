@@ -94,7 +94,7 @@ const std::vector<std::string>& case_table_keys(CaseTable table) {
       "turbulence",    "threshold_A",   "cohesion_beta",       "bed",
       "cluster",       "domain_top_m",  "domain_half_width_m", "output_times_s",
       "track_points_m", "bombardment",   "merge",         "events_window_s",
-      "events_max_rows", "velocity_grid"};
+      "events_max_rows", "velocity_grid", "step_interval"};
   static const std::vector<std::string> dust_bombardment{
       "mode",            "plastic_pressure_pa", "friction",   "restitution",
       "spawning",        "ejecta_clusters",     "bed_cell_m", "max_impacts_per_step"};

@@ -6,17 +6,21 @@
 namespace dustwake::sim {
 
 DustAir::DustAir(const Case& c) {
+  if (c.dust) step_interval_ = c.dust->step_interval;
   if (!c.dust || !c.dust->velocity_grid || c.dust->velocity_grid->refresh_steps <= 0) return;
   refresh_steps_ = c.dust->velocity_grid->refresh_steps;
   grid_.emplace(velocity_grid_layout(c));
 }
 
 void DustAir::step(DustCloud& dust, const Simulation& sim) {
+  // Only every step_interval-th wake step moves the dust, by that many wake steps.
+  if (sim.steps() % step_interval_ != 0) return;
+  const double dt = double(step_interval_) * sim.dt();
   const AirVelocity direct = [&sim](const double* p, std::size_t n, double* v) {
     sim.velocity(p, n, v);
   };
   if (!grid_) {
-    dust.step(sim.dt(), direct);
+    dust.step(dt, direct);
     return;
   }
   // Due by the step count since the last sampling, which the state holds, so that a restored
@@ -28,7 +32,7 @@ void DustAir::step(DustCloud& dust, const Simulation& sim) {
     sampled_at_step_ = now;
     ++refreshes_;
   }
-  dust.step(sim.dt(), [this, &direct](const double* p, std::size_t n, double* v) {
+  dust.step(dt, [this, &direct](const double* p, std::size_t n, double* v) {
     grid_->velocity(p, n, v, direct);
   });
 }

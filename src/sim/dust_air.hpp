@@ -7,6 +7,10 @@
 // and the samples serve every step until the next: a sample taken at step k serves steps
 // k .. k + refresh_steps - 1. Points outside the grid get Simulation::velocity directly.
 //
+// With dust.step_interval = n > 1 the dust steps only at the wake steps k = 0, n, 2n, ...
+// (Simulation::steps(), which the state holds), by n dt, in the air at the start of that step
+// (grid refreshed first when due); the other calls do nothing.
+//
 // The samples and the step they were taken at are state (transfer_state): a restored run
 // refreshes at the same steps and interpolates the same samples, so it continues bit for bit.
 #pragma once
@@ -52,6 +56,7 @@ class DustAir {
 
  private:
   long refresh_steps_ = 0;
+  long step_interval_ = 1;
   std::optional<VelocityGrid> grid_;
   long sampled_at_step_ = -1;  // Simulation::steps() at the last sampling, -1 = none yet
   long refreshes_ = 0;
