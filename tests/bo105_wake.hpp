@@ -6,17 +6,51 @@
 #pragma once
 
 #include <cstddef>
+#include <sstream>
+#include <string_view>
 #include <string>
 #include <vector>
 
+#include <toml++/toml.h>
+
 #include "dustwake/case.hpp"
 #include "dustwake/simulation.hpp"
+#include "case/presets.hpp"
 #include "field/vortex_segments.hpp"
 
 namespace dustwake::testing {
 
 inline Case bo105_case(const std::vector<std::string>& overrides = {}) {
   Case c = parse_case(default_case_text(), overrides, "bo105");
+  for (auto& r : c.rotors) {
+    r.collective_deg = 8.1;
+    r.trim_thrust_N.reset();
+  }
+  return c;
+}
+
+/// The default case's text under `preset`: "full" is the text as it is; otherwise the keys
+/// the preset covers are taken out of it (the default case writes wake.azimuth_step_deg and
+/// wake.turns itself, and a written key wins over a preset) and `preset = "..."` is set, so
+/// the preset's values stand. examples/bo105_hige_realtime.toml is this text for "realtime"
+/// (tests/test_presets.cpp checks that they agree).
+inline std::string bo105_preset_text(const std::string& preset) {
+  if (preset == "full") return default_case_text();
+  toml::table doc = toml::parse(std::string_view(default_case_text()), std::string_view("bo105"));
+  for (const PresetKey& k : preset_keys(preset)) {
+    const auto dot = k.key.rfind('.');
+    if (toml::table* t = doc.at_path(k.key.substr(0, dot)).as_table()) t->erase(k.key.substr(dot + 1));
+  }
+  doc.insert_or_assign("preset", preset);
+  std::ostringstream os;
+  os << doc;
+  return os.str();
+}
+
+/// bo105_case() of bo105_preset_text(preset).
+inline Case bo105_preset_case(const std::string& preset,
+                              const std::vector<std::string>& overrides = {}) {
+  Case c = parse_case(bo105_preset_text(preset), overrides, "bo105-" + preset);
   for (auto& r : c.rotors) {
     r.collective_deg = 8.1;
     r.trim_thrust_N.reset();

@@ -18,6 +18,7 @@
 
 #include "case/key_schema.hpp"
 #include "case/overrides.hpp"
+#include "case/presets.hpp"
 #include "dustwake/case.hpp"
 
 namespace dustwake {
@@ -659,6 +660,21 @@ Case parse_case(const std::string& toml_text, const std::vector<std::string>& ov
   Case c;
   c.source = source_name;
   Section root(rep, &doc, "", CaseTable::root);
+  // The preset fills in the keys it covers before any section is read, so its values go
+  // through the same range checks as written ones; a key the case or an override sets wins.
+  const std::string preset = root.text("preset", "full");
+  {
+    const std::vector<std::string>& names = preset_names();
+    if (std::find(names.begin(), names.end(), preset) == names.end()) {
+      std::string allowed;  // "\"full\" or \"realtime\""
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        if (i > 0) allowed += i + 1 == names.size() ? " or " : ", ";
+        allowed += "\"" + names[i] + "\"";
+      }
+      root.fail("preset", *doc.get("preset"), "must be " + allowed);
+    }
+  }
+  apply_preset(doc, preset);
   c.run = read_run(rep, root.subtable("run"));
   c.air = read_air(rep, root.subtable("air"));
   c.ground = read_ground(rep, root.subtable("ground"));  // first: hub height depends on images

@@ -67,8 +67,9 @@ std::optional<UnknownKey> check_table(const toml::table& tbl, CaseTable kind,
 }  // namespace
 
 const std::vector<std::string>& case_table_keys(CaseTable table) {
-  static const std::vector<std::string> root{"run",    "air",    "rotor",        "wake",
-                                             "ground", "output", "ground_effect", "dust",
+  static const std::vector<std::string> root{"preset", "run",    "air",
+                                             "rotor",  "wake",   "ground",
+                                             "output", "ground_effect", "dust",
                                              "visibility"};
   static const std::vector<std::string> run{"duration_s", "seed", "threads"};
   static const std::vector<std::string> air{"density_kg_m3", "viscosity_pa_s", "gravity_mps2",
