@@ -6,7 +6,8 @@ if(NOT benchmark_FOUND)
   return()
 endif()
 
-add_executable(dustwake_bench bench_tree_field.cpp bench_kernel.cpp bench_step.cpp)
+add_executable(dustwake_bench bench_tree_field.cpp bench_kernel.cpp bench_step.cpp
+               bench_realtime.cpp)
 # The synthetic wake is the tests' (tests/helical_wake.hpp): benchmark and tests measure
 # the same thing.
 target_include_directories(dustwake_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
@@ -21,7 +22,7 @@ target_link_libraries(dustwake_bench PRIVATE dustwake benchmark::benchmark OpenM
 if(DUSTWAKE_BUILD_TESTS)
   add_test(NAME bench_smoke
     COMMAND dustwake_bench
-            "--benchmark_filter=^(FmaCeiling/1/|Kernel/vec:[01]/wake:0/threads:1/|Tree/1000/30/|TreeBuild/6000/|Step/1000/1/|StepVsTurns/3/)"
+            "--benchmark_filter=^(FmaCeiling/1/|Kernel/vec:[01]/wake:0/threads:1/|Tree/1000/30/|TreeBuild/6000/|Step/1000/1/|StepVsTurns/3/|RealTime/[01]/1/1000/2/0/)"
             --benchmark_min_time=0.01)
   set_tests_properties(bench_smoke PROPERTIES LABELS bench TIMEOUT 120)
 endif()
