@@ -86,8 +86,10 @@ TEST_CASE("preset: full changes nothing, realtime sets the keys it lists") {
   // The keys the preset does not list keep the case's values.
   CHECK(rt.wake.trailed == plain.wake.trailed);
   CHECK(rt.dust->bed->particles == plain.dust->bed->particles);
-  // Every listed key is one the parser reads, so the list and the schema cannot drift.
-  for (const auto& k : dustwake::preset_keys("realtime")) CHECK(!k.key.empty());
+  // Every listed key is in the schema and takes its value: the same key and value given as an
+  // override parse (an unknown key or a bad value would throw).
+  for (const auto& k : dustwake::preset_keys("realtime"))
+    CHECK_MESSAGE(case_error({k.key + "=" + k.value}).empty(), k.key);
 }
 
 TEST_CASE("preset: an explicit key wins over the preset") {
@@ -109,6 +111,12 @@ TEST_CASE("preset: no dust is added and a case without dust parses") {
                             {}, "test.toml");
   CHECK(!c.dust);
   CHECK(c.wake.azimuth_step_deg == 45.0);
+}
+
+TEST_CASE("preset: a preset value out of range for the case says it came from the preset") {
+  // The grid's top must be above the boundary-layer edge; 6 m is not above a 7 m edge.
+  const std::string e = case_error({"preset=\"realtime\"", "ground.bl_thickness_m=7"});
+  CHECK(e.find("preset 'realtime': dust.velocity_grid.height_m = 6") != std::string::npos);
 }
 
 TEST_CASE("preset: an unknown value is an error naming the allowed values") {

@@ -2,6 +2,7 @@
 #include "case/presets.hpp"
 
 #include <stdexcept>
+#include <utility>
 
 namespace dustwake {
 namespace {
@@ -63,8 +64,10 @@ void apply_preset(toml::table& root, const std::string& name) {
       t = (*t)[parts[i]].as_table();
     }
     if (!t || t->contains(parts.back())) continue;  // an explicit key wins
+    // Moved, not copied: a copy of a node loses its source region, and with it the origin
+    // that a validation error names.
     toml::table holder = toml::parse("v = " + k.value, origin);
-    t->insert(parts.back(), *holder.get("v"));
+    t->insert(parts.back(), std::move(*holder.get("v")));
   }
 }
 
