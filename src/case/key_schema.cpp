@@ -67,8 +67,9 @@ std::optional<UnknownKey> check_table(const toml::table& tbl, CaseTable kind,
 }  // namespace
 
 const std::vector<std::string>& case_table_keys(CaseTable table) {
-  static const std::vector<std::string> root{"run",    "air",    "rotor",        "wake",
-                                             "ground", "output", "ground_effect", "dust",
+  static const std::vector<std::string> root{"preset", "run",    "air",
+                                             "rotor",  "wake",   "ground",
+                                             "output", "ground_effect", "dust",
                                              "visibility"};
   static const std::vector<std::string> run{"duration_s", "seed", "threads"};
   static const std::vector<std::string> air{"density_kg_m3", "viscosity_pa_s", "gravity_mps2",
@@ -94,7 +95,7 @@ const std::vector<std::string>& case_table_keys(CaseTable table) {
       "turbulence",    "threshold_A",   "cohesion_beta",       "bed",
       "cluster",       "domain_top_m",  "domain_half_width_m", "output_times_s",
       "track_points_m", "bombardment",   "merge",         "events_window_s",
-      "events_max_rows", "velocity_grid"};
+      "events_max_rows", "velocity_grid", "step_interval"};
   static const std::vector<std::string> dust_bombardment{
       "mode",            "plastic_pressure_pa", "friction",   "restitution",
       "spawning",        "ejecta_clusters",     "bed_cell_m", "max_impacts_per_step"};
