@@ -13,14 +13,16 @@ namespace {
 
 constexpr double kWeight = 2300.0 * 9.81;  // N (SPEC 8.1)
 
-// The default case, out of ground effect, with a wake long enough for hover loads.
+// The default case, out of ground effect, with a 6-turn wake: long enough for hover loads
+// (3 turns give an induced power factor of 0.92, below momentum theory's 1: a wake that
+// short misses inflow) and short enough to settle. Measured at a held collective: after the
+// start-up that the trim skips (2 wake.turns revolutions), revolution means scatter by 1.5%
+// with 6 turns; 10 turns stay aperiodic (revolution means 20.3 to 23.1 kN over
+// revolutions 16 to 32), as free-vortex hover wakes are known to be (Bhagwat & Leishman
+// 2000, J. AHS 45(3)).
 dustwake::Case hover_case() {
   return dustwake::parse_case(dustwake::default_case_text(),
-                              {"ground.images=false", "wake.turns=6",
-                               // the reference sum: the test's 1% sits inside the free wake's
-                               // scatter, which any change of rounding can move
-                               "wake.velocity=\"direct\""},
-                              "hover test");
+                              {"ground.images=false", "wake.turns=6"}, "hover test");
 }
 
 }  // namespace
@@ -29,15 +31,15 @@ TEST_CASE("Bo105 hover OGE: trim to the weight, against BEMT, induced power fact
   const dustwake::Case base = hover_case();
   const double collective = dustwake::trim_collectives_out_of_ground_effect(base, 16.0).at(0);
 
-  // Hold the trimmed collective in a fresh run and average revolutions 3 to 8: the free
-  // wake's revolution means scatter by about 1%, the size of the tolerance.
+  // Hold the trimmed collective in a fresh run and average eight revolutions after the
+  // start-up that the trim also skips (2 wake.turns = 12 revolutions).
   dustwake::Case held = base;
   held.rotors[0].trim_thrust_N.reset();
   held.rotors[0].collective_deg = collective;
   dustwake::Simulation sim(held);
   const long per_rev = std::lround(sim.revolution_period() / sim.dt());
   dustwake::RotorResult fw;
-  constexpr int kFirst = 3, kLast = 8;
+  constexpr int kFirst = 13, kLast = 20;
   for (int rev = 1; rev <= kLast; ++rev) {
     for (long k = 0; k < per_rev; ++k) sim.step();
     if (rev < kFirst) continue;

@@ -136,7 +136,8 @@ class Simulation {
 };
 
 /// Trims every rotor that has trim_thrust_N out of ground effect (images off) with the case's
-/// wake, over at most `max_revolutions` turns; returns the collective of every rotor, deg
+/// wake, over at most `max_revolutions` turns after the wake's start-up (its first
+/// 2 wake.turns revolutions, which are never judged); returns the collective of every rotor, deg
 /// (rotors with collective_deg keep theirs). Throws CaseError if a trim does not converge.
 /// `should_stop`, polled every revolution, ends the trim early with the collectives so far.
 std::vector<double> trim_collectives_out_of_ground_effect(

@@ -596,9 +596,18 @@ std::vector<double> trim_collectives_out_of_ground_effect(const Case& c, double 
   // target for every trimmed rotor; the collective returned is their mean.
   constexpr int kWindow = 3;
   constexpr double kTolerance = 5e-3;
+  // Revolutions are judged only after twice the wake's length (wake.turns): by then no
+  // marker of the seeded start wake is left, nor any that grew up beside it. Before that the
+  // thrust is a start-up transient's, not that of the case's wake. Measured on the Bo105 OGE
+  // at a held collective: the revolution-mean thrust settles (to 0.3%) at revolution 5 with
+  // 3 turns and (to 1.5%) at revolution 12 with 6 turns, after a 6% rise from revolution 4.
+  // A trim judged earlier stopped inside that rise, 0.3 deg of collective from the settled
+  // value, wherever rounding put it.
+  const int start_up = 2 * int(std::ceil(c.wake.turns));
   std::vector<std::vector<RotorResult>> history;
   const long per_rev = std::lround(sim.revolution_period() / sim.dt());
-  for (int rev = 0; rev < int(max_revolutions); ++rev) {
+  const int last_rev = start_up + int(max_revolutions);
+  for (int rev = 0; rev < last_rev; ++rev) {
     if (should_stop && should_stop()) return out;
     try {
       for (long k = 0; k < per_rev; ++k) sim.step();
@@ -611,7 +620,7 @@ std::vector<double> trim_collectives_out_of_ground_effect(const Case& c, double 
                       " out of ground effect failed: " + e.what());
     }
     history.push_back(sim.revolution_mean());
-    if (history.size() < std::size_t(kWindow) + 1) continue;  // let the start-up pass
+    if (history.size() < std::size_t(start_up + kWindow)) continue;  // let the start-up pass
     bool converged = true;
     for (std::size_t r = 0; r < c.rotors.size(); ++r) {
       if (!c.rotors[r].trim_thrust_N) continue;
@@ -627,7 +636,8 @@ std::vector<double> trim_collectives_out_of_ground_effect(const Case& c, double 
   }
   throw CaseError("trim: the mean thrust of three revolutions did not come within 0.5% of "
                   "rotor.N.trim_thrust_N in " + std::to_string(int(max_revolutions)) +
-                  " revolutions out of ground effect");
+                  " revolutions out of ground effect after the wake's start-up (2 wake.turns "
+                  "revolutions)");
 }
 
 }  // namespace dustwake
