@@ -68,7 +68,7 @@ list(FILTER DUSTWAKE_SOURCES EXCLUDE REGEX "/src/cli/")
 # sum keeps its scalar loop for now: the hover and ground-effect regression tests sit inside
 # the free wake's run-to-run scatter, and the new summation order alone moves the hover trim
 # to its other solution (7.56 instead of 7.89 deg); they need longer averages first.
-set_source_files_properties(src/field/tree_field.cpp src/field/direct_sum.cpp PROPERTIES
+set_source_files_properties(src/field/tree_field.cpp PROPERTIES
                             COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 # The engine is compiled once, into an object library that both shared libraries take: the
 # C++ library dustwake (which exports its C++ symbols) and the C API's dustwake_c (which
