@@ -247,9 +247,9 @@ TEST_CASE("side-by-side counter-rotating rotors: less lift-off between the hubs 
 // ---------------------------------------------------------------------------------------------
 // Coaxial against the 4-bladed rotor: both from rest (the coaxial example's start and the
 // paper's), the default case's bed (70 m square, 2000 grains; the same seed lays the same
-// sites), 1.5 s. The paper compares at 3 s (Fig. 31); the two 10-turn runs cost 101 CPU
-// seconds to 1.5 s and 219 to 2 s (measured), so 1.5 s (Fig. 32's first panel) keeps the test
-// within CI's time. (A 40 m bed is not a cheaper substitute: by 2 s grains lift off out to its
+// sites), 1.5 s. The paper compares at 3 s (Fig. 31); the two 10-turn runs take 54 s on one
+// core to 1.5 s and 2.2 times the CPU time to 2 s (measured on a loaded 2-core machine), so
+// 1.5 s (Fig. 32's first panel) keeps the test within CI's time. (A 40 m bed is not a cheaper substitute: by 2 s grains lift off out to its
 // edges, 81% of it, and the fractions saturate.)
 
 // `dustwake run examples/coaxial.toml --set run.duration_s=0.01` (upper, lower), and
