@@ -62,7 +62,7 @@ void check_summary_keys(const std::string& summary) {
         "\"r_of_azimuthal_max_over_R\"", "\"bl_thickness_m\"",
         "\"averaged_turns\"", "\"radial_profiles\"", "\"z_over_R_of_max\"", "\"markers\"",
         "\"sim_time_s\"", "\"wall_time_s\"", "\"steps\"", "\"rhs_evaluations\"",
-        "\"interrupted\"", "\"case\"", "\"version\""})
+        "\"interrupted\"", "\"case\"", "\"version\"", "\"preset\""})
     CHECK_MESSAGE(summary.find(key) != std::string::npos, "summary.json lacks " << key);
 }
 

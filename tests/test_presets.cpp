@@ -62,10 +62,13 @@ TEST_CASE("preset: full changes nothing, realtime sets the keys it lists") {
   CHECK(full.wake.velocity == plain.wake.velocity);
   CHECK(!full.dust->velocity_grid);
   CHECK(dustwake::preset_keys("full").empty());
+  CHECK(plain.preset == "full");  // what summary.json's "preset" reports
+  CHECK(full.preset == "full");
 
   // The default case writes wake.azimuth_step_deg and wake.turns, which win over the preset;
   // bo105_preset_text leaves them to it.
   const Case written = bo105({"preset=\"realtime\""});
+  CHECK(written.preset == "realtime");
   CHECK(written.wake.azimuth_step_deg == 15.0);
   CHECK(written.wake.turns == 10.0);
   REQUIRE(written.dust->velocity_grid);

@@ -161,6 +161,8 @@ struct GroundEffectSweep {
 
 struct Case {
   std::string source;  ///< where the case came from (file name or "<default>")
+  /// preset: the named defaults the case was read with, "full" (none) or "realtime"
+  std::string preset = "full";
   RunSettings run;
   AirSettings air;
   std::vector<RotorSpec> rotors;  ///< [[rotor]]: zero or more rotors

@@ -675,6 +675,7 @@ Case parse_case(const std::string& toml_text, const std::vector<std::string>& ov
     }
   }
   apply_preset(doc, preset);
+  c.preset = preset;
   c.run = read_run(rep, root.subtable("run"));
   c.air = read_air(rep, root.subtable("air"));
   c.ground = read_ground(rep, root.subtable("ground"));  // first: hub height depends on images

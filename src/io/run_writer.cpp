@@ -303,6 +303,7 @@ JsonValue run_summary(const Case& c, const RunResult& result) {
     j["r_over_R"] = p.r_over_R;
     j["z_over_R_of_max"] = p.z_over_R_of_max;
   }
+  s["preset"] = c.preset;
   s["markers"] = result.markers;
   s["sim_time_s"] = result.sim_time_s;
   s["wall_time_s"] = result.wall_time_s;
