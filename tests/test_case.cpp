@@ -227,6 +227,13 @@ TEST_CASE("[ground_effect] is optional and validated") {
   check_error("[ground_effect]\nrevolutions = 0\n", {}, {"ground_effect.revolutions", "(0, 200]"});
 }
 
+TEST_CASE("dust.output_times_s = [] switches the default case's snapshots off") {
+  const Case c = parse_case(dustwake::default_case_text(), {"dust.output_times_s=[]"});
+  REQUIRE(c.dust.has_value());
+  CHECK(c.dust->output_times_s.empty());
+  CHECK(parse_case(dustwake::default_case_text()).dust->output_times_s.size() == 3);
+}
+
 TEST_CASE("the bombardment's ground cells are at most 1e4 a side of the bed") {
   const std::string bed = "[dust]\ndiameter_um = 100\n[dust.bed]\nsize_m = 70.0\nparticles = 10\n";
   // 70 m in 7 mm cells is exactly 1e4 a side: allowed.

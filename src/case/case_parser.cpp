@@ -211,14 +211,14 @@ class Section {
     return v;
   }
 
-  /// A non-empty array of numbers, each in `each`.
+  /// An array of numbers, each in `each`; empty only where `may_be_empty`.
   std::vector<double> number_list(const std::string& key, const std::vector<double>& fallback,
-                                  const Range& each) {
+                                  const Range& each, bool may_be_empty = false) {
     const toml::node* n = raw(key);
     if (!n) return fallback;
     const toml::array* arr = n->as_array();
     if (!arr) fail(key, *n, "expected an array of numbers");
-    if (arr->empty()) fail(key, *n, "must not be empty");
+    if (arr->empty() && !may_be_empty) fail(key, *n, "must not be empty");
     std::vector<double> out;
     for (const toml::node& e : *arr) {
       if (!e.is_number()) fail(key, *n, "expected an array of numbers");
@@ -583,7 +583,9 @@ DustSettings read_dust(const Reporter& rep, const toml::table* table, double del
                                            d.density_kg_m3));
   d.domain_half_width_m = s.optional_number("domain_half_width_m", left_open(0, 1e5));
   d.domain_top_m = s.number("domain_top_m", d.domain_top_m, left_open(0, 1e5));
-  d.output_times_s = s.number_list("output_times_s", {}, closed(0, 3600));
+  // Empty is the same as absent (no snapshots), so that `--set dust.output_times_s=[]` can
+  // switch off a case's snapshots.
+  d.output_times_s = s.number_list("output_times_s", {}, closed(0, 3600), true);
   std::sort(d.output_times_s.begin(), d.output_times_s.end());
   d.track_points_m = s.vec2_list("track_points_m", any_finite());
   const toml::table* bombardment = s.subtable("bombardment");
