@@ -37,13 +37,19 @@ int class_of(const Case& c, std::vector<SizeClass>& classes, double diameter, do
 
 }  // namespace
 
+std::array<double, 2> bed_centre(const Case& c) {
+  const DustSettings& d = *c.dust;
+  if (d.bed && d.bed->center_m) return *d.bed->center_m;
+  if (!c.rotors.empty()) return {c.rotors.front().hub_m[0], c.rotors.front().hub_m[1]};
+  return {0.0, 0.0};
+}
+
 InitialCloud lay_out_cloud(const Case& c) {
   const DustSettings& d = *c.dust;
   InitialCloud out;
   for (const SizeBin& b : d.bins) out.classes.push_back(make_class(c, b.diameter_m, d.density_kg_m3));
 
-  if (d.bed && d.bed->center_m) out.centre = *d.bed->center_m;
-  else if (!c.rotors.empty()) out.centre = {c.rotors.front().hub_m[0], c.rotors.front().hub_m[1]};
+  out.centre = bed_centre(c);
   out.half_width_m = d.domain_half_width_m ? *d.domain_half_width_m
                      : d.bed              ? d.bed->size_m  // half side + half the side again
                                           : 1000.0;

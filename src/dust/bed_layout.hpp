@@ -20,6 +20,10 @@ struct InitialCloud {
   double half_width_m = 0.0;                 ///< of the domain box around `centre`
 };
 
+/// The centre (x, y) of c.dust's bed, m: dust.bed.center_m, else rotor 0's hub, else the
+/// origin. Shared by the layout and the velocity grid, which covers the same square.
+std::array<double, 2> bed_centre(const Case& c);
+
 /// Lays out c.dust: tracers first (track point by track point, one per size class, weight 0),
 /// then the bed (the same uniformly random sites for every size class, paper 4.6), then the
 /// placed clusters. Bed weights are 1 (unit) or from the bed's mass (SPEC 6): the class's

@@ -5,15 +5,14 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "dust/bed_layout.hpp"
+
 namespace dustwake::sim {
 
 GridLayout velocity_grid_layout(const Case& c) {
   const DustSettings& d = *c.dust;
   const VelocityGridSettings& g = *d.velocity_grid;
-  // The bed's centre as bed_layout places it (dust::lay_out_cloud).
-  std::array<double, 2> centre{0.0, 0.0};
-  if (d.bed && d.bed->center_m) centre = *d.bed->center_m;
-  else if (!c.rotors.empty()) centre = {c.rotors.front().hub_m[0], c.rotors.front().hub_m[1]};
+  const std::array<double, 2> centre = dust::bed_centre(c);  // the bed's square
   // The parser requires half_width_m without a bed.
   const double half = g.half_width_m ? *g.half_width_m : 0.5 * d.bed->size_m;
   const double delta = c.bl_thickness_m();
