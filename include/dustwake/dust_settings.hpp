@@ -125,6 +125,15 @@ struct VelocityGridSettings {
   std::optional<double> half_width_m;
 };
 
+/// Nodes along x, y and z of a velocity grid of `g` over a square of half side `half_m` from
+/// the boundary-layer edge `delta_m` up: the first node lines at or beyond each edge. The
+/// one count for the parser's size check and the grid's layout (sim::velocity_grid_layout).
+inline std::array<double, 3> velocity_grid_nodes(const VelocityGridSettings& g, double half_m,
+                                                 double delta_m) {
+  const double side = velocity_grid_cells(2.0 * half_m, g.spacing_m) + 1.0;
+  return {side, side, velocity_grid_cells(g.height_m - delta_m, g.vertical_spacing_m) + 1.0};
+}
+
 struct DustSettings {
   std::vector<SizeBin> bins{SizeBin{}};  ///< dust.diameter_um (one bin) or [[dust.size_bin]]
   double density_kg_m3 = 2650.0;  ///< dust.density_kg_m3: grain density rho_p, (0, 2e4]

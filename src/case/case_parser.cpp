@@ -530,9 +530,8 @@ VelocityGridSettings read_dust_velocity_grid(const Reporter& rep, const toml::ta
     s.fail_table("dust.velocity_grid: set half_width_m (there is no dust.bed whose square it "
                  "would cover)");
   const double half = g.half_width_m ? *g.half_width_m : 0.5 * bed->size_m;
-  const double side = velocity_grid_cells(2.0 * half, g.spacing_m) + 1.0;
-  const double nodes =
-      side * side * (velocity_grid_cells(g.height_m - delta, g.vertical_spacing_m) + 1.0);
+  const std::array<double, 3> axes = velocity_grid_nodes(g, half, delta);
+  const double nodes = axes[0] * axes[1] * axes[2];
   if (nodes > kMaxVelocityGridNodes)
     s.fail_table("dust.velocity_grid: spacing_m = " + format_number(g.spacing_m) +
                  ", vertical_spacing_m = " + format_number(g.vertical_spacing_m) +

@@ -23,8 +23,8 @@ GridLayout velocity_grid_layout(const Case& c) {
   l.origin_m = {centre[0] - 0.5 * cells * g.spacing_m, centre[1] - 0.5 * cells * g.spacing_m,
                 delta};
   l.spacing_m = {g.spacing_m, g.spacing_m, g.vertical_spacing_m};
-  l.nodes = {std::size_t(cells) + 1, std::size_t(cells) + 1,
-             std::size_t(velocity_grid_cells(g.height_m - delta, g.vertical_spacing_m)) + 1};
+  const std::array<double, 3> axes = velocity_grid_nodes(g, half, delta);
+  l.nodes = {std::size_t(axes[0]), std::size_t(axes[1]), std::size_t(axes[2])};
   return l;
 }
 
