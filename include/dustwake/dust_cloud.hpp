@@ -81,6 +81,25 @@ struct MassLedger {
   double relative_imbalance() const;
 };
 
+/// The ground's mass per cell, where bombardment can move it (dust.bombardment with a
+/// dust.bed): the cells of dust.bombardment.bed_cell_m that tile the bed's square, each holding
+/// its erodible column and the clusters resting on it (bed or deposited), all size classes
+/// together. The change from t = 0 is the erosion (and deposition) map of the run.
+struct BedChangeMap {
+  double x0_m = 0.0, y0_m = 0.0;  ///< corner of least x and y of the bed's square, m
+  double cell_m = 0.0;            ///< cell edge, m
+  long cells_per_side = 0;        ///< 0: no map (no bombardment, or no bed)
+  /// The bed's bulk density, dust.density_kg_m3 x dust.bed.packing, kg/m^3.
+  double bulk_density_kg_m3 = 0.0;
+  /// kg per cell at t = 0 and now; cell index iy * cells_per_side + ix.
+  std::vector<double> initial_kg, now_kg;
+  /// Change of the bed's surface height in a cell, m: (now - initial) / (bulk density x cell
+  /// area); negative where the bed was eroded, positive where grains came to rest.
+  double surface_change_m(std::size_t cell) const {
+    return (now_kg[cell] - initial_kg[cell]) / (bulk_density_kg_m3 * cell_m * cell_m);
+  }
+};
+
 /// Counts of what happened, over the whole run (SPEC 7 kinds).
 struct DustCounters {
   long entrainments = 0;  ///< lift-offs from rest
@@ -132,6 +151,8 @@ class DustCloud {
   /// step's events, in time order. A callback must not throw.
   void add_event_callback(EventMask mask, EventCallback callback);
   MassLedger ledger() const;
+  /// The bed's mass per ground cell at t = 0 and now (empty without bombardment or bed).
+  BedChangeMap bed_change() const;
   const DustCounters& counters() const;
   double bl_thickness_m() const;
   /// Slots 0 .. tracers()-1 of clusters() that are still present are the tracers, in the order

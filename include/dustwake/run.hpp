@@ -143,6 +143,8 @@ struct DustResult {
   NumberTable trajectories;
   std::vector<CloudSnapshot> snapshots;  ///< at each output time reached, then at the end
   MassLedger ledger;                     ///< at the end
+  /// The bed's mass per ground cell at the start and the end (bombardment runs with a bed).
+  BedChangeMap bed_change;
   double max_relative_imbalance = 0.0;   ///< largest ledger imbalance over all steps
   DustCounters counters;
   /// One row per step (the paper's Fig. 27): t_s, represented_grains, mobilised_clusters,

@@ -55,6 +55,7 @@ struct DustCloud::Impl {
   CompensatedSum exited_kg;
   std::vector<double> exited_weight;  // per class: grains that left the domain
   double initial_kg = 0.0;
+  std::vector<double> initial_cell_kg;  // the bed's mass per ground cell at t = 0 (BedChangeMap)
   std::vector<double> first_mobilised;  // per class, -1 until the first lift-off
   std::vector<double> closest_lift_off;  // per class, m, -1 until the first lift-off
   boost::random::mt19937_64 turbulence_rng;
@@ -105,6 +106,23 @@ struct DustCloud::Impl {
     for (std::size_t i = 0; i < cloud.store.size(); ++i) initial.add(cloud.store.mass(i));
     initial.add(reservoir.total_kg());
     initial_kg = initial.value();
+    initial_cell_kg = cell_masses();
+  }
+
+  // Per ground cell: its erodible mass and the clusters resting on it, kg (empty without cells).
+  std::vector<double> cell_masses() const {
+    const long n = reservoir.cells_per_side();
+    std::vector<CompensatedSum> sum(std::size_t(n * n));
+    for (long cell = 0; cell < n * n; ++cell) sum[std::size_t(cell)].add(reservoir.cell_kg(cell));
+    const ClusterStore& s = cloud.store;
+    for (std::size_t i = 0; i < s.size() && n > 0; ++i) {
+      if (!is_resting(s.state[i])) continue;
+      const long cell = reservoir.cell_at(s.x[i], s.y[i]);
+      if (cell >= 0) sum[std::size_t(cell)].add(s.mass(i));
+    }
+    std::vector<double> kg(sum.size());
+    for (std::size_t k = 0; k < sum.size(); ++k) kg[k] = sum[k].value();
+    return kg;
   }
 
   // Everything a step changes (dustwake/state.hpp); the layout, classes and settings come
@@ -848,6 +866,20 @@ MassLedger DustCloud::ledger() const {
   l.deposited_kg = deposited.value();
   l.resting_kg = resting.value();
   return l;
+}
+
+BedChangeMap DustCloud::bed_change() const {
+  const Impl& m = *impl_;
+  BedChangeMap b;
+  b.cells_per_side = m.reservoir.cells_per_side();
+  if (b.cells_per_side == 0) return b;
+  b.x0_m = m.reservoir.x0_m();
+  b.y0_m = m.reservoir.y0_m();
+  b.cell_m = m.reservoir.cell_m();
+  b.bulk_density_kg_m3 = m.c.dust->density_kg_m3 * m.c.dust->bed->packing;
+  b.initial_kg = m.initial_cell_kg;
+  b.now_kg = m.cell_masses();
+  return b;
 }
 
 }  // namespace dustwake

@@ -53,6 +53,12 @@ double GroundReservoir::take(long cell, int cls, double kg) {
   return taken;
 }
 
+double GroundReservoir::cell_kg(long cell) const {
+  double kg = 0.0;
+  for (int k = 0; k < classes_; ++k) kg += available_kg(cell, k);
+  return kg;
+}
+
 void GroundReservoir::give(long cell, int cls, double kg) {
   if (cell < 0 || !(kg > 0.0)) return;
   kg_[std::size_t(cell) * std::size_t(classes_) + std::size_t(cls)] += kg;

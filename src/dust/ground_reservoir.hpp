@@ -31,6 +31,13 @@ class GroundReservoir {
   /// Every cell's mass, summed with compensation, kg.
   double total_kg() const;
   std::size_t cells_times_classes() const { return kg_.size(); }
+  long cells_per_side() const { return n_; }
+  double cell_m() const { return cell_; }
+  /// The square's corner of least x and y, m.
+  double x0_m() const { return x0_; }
+  double y0_m() const { return y0_; }
+  /// The cell's mass over all size classes, kg (cell = iy * cells_per_side() + ix).
+  double cell_kg(long cell) const;
   /// The cells' mass (the layout comes from the case).
   template <class Archive>
   void transfer_state(Archive& a) {

@@ -111,6 +111,41 @@ JsonValue number_array(const std::vector<double>& v) {
   return a;
 }
 
+// The erosion map's extremes (bed_change.csv has every cell): the deepest lowering and the
+// highest rise of the bed's surface, m, both >= 0, and the mass the losing cells lost and the
+// gaining cells gained, kg.
+JsonValue bed_change_json(const BedChangeMap& b) {
+  double erosion = 0.0, deposit = 0.0, lost = 0.0, gained = 0.0;
+  for (std::size_t k = 0; k < b.now_kg.size(); ++k) {
+    const double dz = b.surface_change_m(k), dm = b.now_kg[k] - b.initial_kg[k];
+    erosion = std::max(erosion, -dz);
+    deposit = std::max(deposit, dz);
+    (dm < 0.0 ? lost : gained) += std::abs(dm);
+  }
+  JsonValue j = JsonValue::object();
+  j["cells_per_side"] = b.cells_per_side;
+  j["cell_m"] = b.cell_m;
+  j["max_erosion_m"] = erosion;
+  j["max_deposit_m"] = deposit;
+  j["eroded_kg"] = lost;
+  j["gained_kg"] = gained;
+  return j;
+}
+
+// bed_change.csv: every ground cell's centre, its mass per area at the start and the end, and
+// the change of the surface height (BedChangeMap::surface_change_m).
+std::string bed_change_csv(const BedChangeMap& b) {
+  CsvTable csv({"x_m", "y_m", "initial_kg_per_m2", "kg_per_m2", "surface_change_m"});
+  const double area = b.cell_m * b.cell_m;
+  for (long iy = 0; iy < b.cells_per_side; ++iy)
+    for (long ix = 0; ix < b.cells_per_side; ++ix) {
+      const std::size_t k = std::size_t(iy * b.cells_per_side + ix);
+      csv.add_row({b.x0_m + (double(ix) + 0.5) * b.cell_m, b.y0_m + (double(iy) + 0.5) * b.cell_m,
+                   b.initial_kg[k] / area, b.now_kg[k] / area, b.surface_change_m(k)});
+    }
+  return csv.str();
+}
+
 JsonValue dust_json(const Case& c, const DustResult& d) {
   JsonValue j = JsonValue::object();
   j["mobilised_fraction"] = d.mobilised_fraction;
@@ -132,6 +167,7 @@ JsonValue dust_json(const Case& c, const DustResult& d) {
     grid["nodes"] = d.velocity_grid_nodes;
     grid["refreshes"] = d.velocity_grid_refreshes;
   }
+  if (d.bed_change.cells_per_side > 0) j["bed_change"] = bed_change_json(d.bed_change);
   j["output_times_s"] = number_array(c.dust->output_times_s);
   JsonValue& classes = j["classes"] = JsonValue::array();
   for (const DustClassResult& k : d.classes) {
@@ -274,6 +310,8 @@ void write_dust(const std::filesystem::path& dir, const Case& c, const DustResul
   write_file_atomically(dir / "dust_height_histogram.csv", histogram_csv(d, d.height_histograms));
   write_file_atomically(dir / "dust_speed_histogram.csv", histogram_csv(d, d.speed_histograms));
   write_file_atomically(dir / "trajectories.csv", history_csv(d.trajectories));
+  if (d.bed_change.cells_per_side > 0)
+    write_file_atomically(dir / "bed_change.csv", bed_change_csv(d.bed_change));
   for (const PilotView& v : d.pilot_views)
     write_file_atomically(dir / sim::pilot_view_file_name(v), sim::pilot_view_csv(v));
   for (std::size_t k = 0; k < d.snapshots.size(); ++k) {

@@ -151,6 +151,7 @@ DustResult DustRecorder::finish(const DustCloud& cloud) {
   }
   r_.mobilised_fraction = initial > 0.0 ? mobilised / initial : 0.0;
   r_.ledger = cloud.ledger();
+  r_.bed_change = cloud.bed_change();
   r_.counters = cloud.counters();
   r_.live_clusters = cloud.clusters().size();
   const PopulationStatistics p = cloud.population();
