@@ -454,6 +454,78 @@ TEST_CASE("bombardment cluster mode: the spawned set carries m V_R and E_R = m |
   }
 }
 
+namespace {
+
+// Weight leaving the ground and weight resting on it (deposited) after one step in which every
+// placed cluster impacts once at velocity v0, per impacting grain, with the bed's cells' change.
+struct Outcome {
+  double up = 0.0, up_sq = 0.0, rest = 0.0, bed_change = 0.0;
+};
+
+Outcome impact_outcome(const std::string& mode, int clusters, const V3& v0) {
+  // A big bed of no sampled grains: its cells hold the erodible column, 0.1 um deep (1.1e5
+  // grains a cell, and a total small enough that one grain shows in its sum); the impacts fall
+  // 2 m apart, one per cell. Still air, z0 = 1e-5 m: the impact comes inside the 1e-4 s step
+  // and what leaves rises about 1e-6 m before the step ends.
+  std::string toml = head(17, 100, false,
+                          "[dust.bed]\nparticles = 0\nsize_m = 400.0\ncenter_m = [0, 0]\ndepth_m = 1e-7\n"
+                          "[dust.bombardment]\nmode = \"" + mode + "\"\nbed_cell_m = 1.0\n"
+                          "[dust.merge]\nbudget = 1000000000\nper_cell_cap = 1000000000\n");
+  for (int i = 0; i < clusters; ++i)
+    toml += cluster_toml(-190.5 + 2.0 * (i % 190), -190.5 + 2.0 * (i / 190), 1e-5, v0[0], v0[1], v0[2], 100, 1.0);
+  auto cloud = make_cloud(toml);
+  const double bed0 = cloud->ledger().bed_kg;
+  cloud->step(1e-4, uniform_air(0, 0, 0));
+  REQUIRE(cloud->counters().impacts == clusters);
+  Outcome o;
+  const ClusterStore& s = cloud->clusters();
+  // Per impacting grain: each particle-mode impact is one grain and one sample.
+  std::vector<double> up_of(std::size_t(clusters), 0.0);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (dustwake::is_mobilised(s.state[i])) o.up += s.weight[i];
+    if (s.state[i] == ClusterState::deposited) o.rest += s.weight[i];
+    if (dustwake::is_mobilised(s.state[i])) {
+      // the cell (one impact each) the cluster was born in
+      const long ix = long(std::floor((s.x[i] + 190.5) / 2.0 + 0.5));
+      const long iy = long(std::floor((s.y[i] + 190.5) / 2.0 + 0.5));
+      if (ix >= 0 && ix < 190 && iy >= 0 && iy * 190 + ix < clusters) up_of[std::size_t(iy * 190 + ix)] += s.weight[i];
+    }
+  }
+  for (double u : up_of) o.up_sq += u * u;
+  o.bed_change = (cloud->ledger().bed_kg - bed0) / grain_mass(100e-6);
+  o.up /= clusters;
+  o.up_sq /= clusters;
+  o.rest /= clusters;
+  o.bed_change /= clusters;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("bombardment cluster mode: what leaves, what rests on the surface and what stays in the bed, as in particle mode") {
+  // Particle mode's average over 20000 impacts (the paper's model: the impacting grain rests on
+  // the surface where its own draw cannot leave, ejecta that cannot leave never left the bed)
+  // against cluster mode's single impact, which carries that expectation.
+  for (const V3 v0 : {V3{10.0, 0.0, -0.5}, V3{3.0, 1.0, -1.0}, V3{1.0, 0.0, -0.4}}) {
+    CAPTURE(v0[0]);
+    CAPTURE(v0[2]);
+    const int n = 20000;
+    const Outcome p = impact_outcome("particle", n, v0);
+    const Outcome c = impact_outcome("cluster", 1, v0);
+    const double se_up = std::sqrt(std::max(0.0, p.up_sq - p.up * p.up) / n);
+    const double se_rest = std::sqrt(p.rest * (1.0 - p.rest) / n);  // a Bernoulli per impact
+    MESSAGE("V0 = (" << v0[0] << ", " << v0[1] << ", " << v0[2] << "): grains up per impact "
+                     << p.up << " +- " << se_up << " (particle), " << c.up << " (cluster); resting "
+                     << p.rest << " +- " << se_rest << ", " << c.rest << "; bed cells "
+                     << p.bed_change << ", " << c.bed_change << " grains");
+    CHECK(std::abs(c.up - p.up) <= 3.0 * se_up);
+    CHECK(std::abs(c.rest - p.rest) <= 3.0 * se_rest + 1e-12);
+    // The ledger then puts the rest in the bed's cells alike: up + rest + bed change = 1.
+    CHECK(p.up + p.rest + p.bed_change == doctest::Approx(1.0).epsilon(1e-6));
+    CHECK(c.up + c.rest + c.bed_change == doctest::Approx(1.0).epsilon(1e-6));
+  }
+}
+
 TEST_CASE("bombardment event timing: a cluster falling at its terminal speed impacts at z0 / w_t whatever the step") {
   // Stokes drag, still air, no turbulence: w_t = g tau and z(t) = z0 - w_t t exactly.
   const double d = 100e-6, tau = tau_stokes(d), wt = kG * tau, z0 = 0.2;

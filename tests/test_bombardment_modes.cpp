@@ -1,15 +1,16 @@
 // Cluster mode against the paper's particle mode on its 100 um bombardment case
 // (examples/bombardment_100um.toml: the Bo105 at z/R = 1 over 100 um silica), both clouds
 // stepped in the same wake so that only the dust model differs. The bed is cut to 5000
-// particles and the run to 0.85 s: particle mode's count grows by e every ~0.03 s once the
-// cascade starts (~0.45 s) and passes 2e5 particles near 0.8 s; far beyond that it is not
+// particles and the run to 0.85 s: particle mode's count grows by e every ~0.035 s once the
+// cascade starts (~0.45 s) and passes 2e5 particles near 0.83 s; far beyond that it is not
 // affordable on CI (nor anywhere: that is the paper's 2.2 s wall).
 //
 // Checked: what the model guarantees whatever the noise of one realisation - the budget, the
-// ledgers, and the growth rate of the represented grains in the exponential phase (a property
-// of the cascade, not of its random onset). Reported with WARN: the issue's 10% agreement of
-// the counts and 0.1 L1 agreement of the speed histograms, which one realisation of the
-// particle cascade does not give (its onset, a few dozen grains, sets the level for ever after).
+// ledgers, and the growth rate of the represented grains in the exponential phase, within 10%
+// (four particle-mode seeds gave 28.7 to 29.9 1/s over 0.80-0.85 s; cluster mode measured 27.1
+// against this seed's 28.1). Reported with WARN: the issue's 10% agreement of the counts
+// (measured 0.995, 0.994 and 0.895 at 0.75, 0.80 and 0.85 s; the four seeds scatter by about
+// +-10% at 0.80 s) and the 0.1 L1 agreement of the speed histograms (0.24, 0.16, 0.13).
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -104,5 +105,5 @@ TEST_CASE("bombardment modes: cluster mode against particle mode on the Bo105 10
   const double rate_c = std::log(grains_c.back() / grains_c.front()) / span;
   MESSAGE("growth rate " << rate_p << " 1/s (particle), " << rate_c << " 1/s (cluster); e-folding "
                          << 1.0 / rate_p << " s and " << 1.0 / rate_c << " s");
-  CHECK(rate_c == doctest::Approx(rate_p).epsilon(0.25));
+  CHECK(rate_c == doctest::Approx(rate_p).epsilon(0.10));
 }

@@ -377,3 +377,46 @@ TEST_CASE("dust merge: clusters of one class but other diameter bits merge apart
   CHECK(s.diameter[0] != s.diameter[2]);
   CHECK(worst_change(before, s) < 1e-12);
 }
+
+TEST_CASE("dust merge: a boundary-layer pair spreads horizontally, along the group's principal horizontal axis") {
+  // 80 clusters in one cell and velocity bin (over the cap of 64): horizontal velocities spread
+  // along the direction (cos 30 deg, sin 30 deg) by +/- 0.3 m/s, vertical ones by +/- 0.2 m/s.
+  // An airborne group of the same velocities keeps SPEC 6's pair normal to U.
+  const double c30 = std::cos(kPi / 6.0), s30 = std::sin(kPi / 6.0);
+  for (const ClusterState state : {ClusterState::boundary_layer, ClusterState::airborne}) {
+    CAPTURE(int(state));
+    ClusterStore s;
+    double w_sum = 0.0, e2 = 0.0, vz_sum = 0.0;
+    for (int i = 0; i < 80; ++i) {
+      const double a = (i % 2 ? 0.3 : -0.3), b = (i % 4 < 2 ? 0.2 : -0.2), w = 1.0 + (i % 3);
+      const std::size_t j = s.add(0.1, 0.2, 0.1, 1e-4, 2650.0, w, state, ClusterOrigin::ejected, 0.0, 0);
+      s.vx[j] = 5.4 + a * c30;
+      s.vy[j] = 0.4 + a * s30;
+      s.vz[j] = 0.4 + b;
+      w_sum += w;
+      vz_sum += w * s.vz[j];
+      e2 += w * (s.vx[j] * s.vx[j] + s.vy[j] * s.vy[j] + s.vz[j] * s.vz[j]);
+    }
+    MergeSettings m;
+    m.velocity_bin_mps = 10.0;  // one bin and one cell, wherever their random origins fall
+    m.cell_size_m = 10.0;
+    boost::random::mt19937_64 rng(3);
+    merge_clusters(s, m, 1.0, rng);
+    REQUIRE(s.size() == 2);
+    const double dx = s.vx[0] - s.vx[1], dy = s.vy[0] - s.vy[1], dz = s.vz[0] - s.vz[1];
+    const double pair_e2 = 0.5 * w_sum * (s.vx[0] * s.vx[0] + s.vy[0] * s.vy[0] + s.vz[0] * s.vz[0] +
+                                          s.vx[1] * s.vx[1] + s.vy[1] * s.vy[1] + s.vz[1] * s.vz[1]);
+    CHECK(pair_e2 == doctest::Approx(e2).epsilon(1e-13));  // energy, whatever the direction
+    if (state == ClusterState::boundary_layer) {
+      // No vertical spread: both at the group's mean vertical velocity; the difference lies
+      // along the principal axis (30 deg) of the horizontal spread.
+      CHECK(s.vz[0] == doctest::Approx(vz_sum / w_sum).epsilon(1e-13));
+      CHECK(s.vz[1] == doctest::Approx(vz_sum / w_sum).epsilon(1e-13));
+      CHECK(std::abs(dx * s30 - dy * c30) <= 1e-12 * std::hypot(dx, dy));
+      CHECK(std::abs(dz) <= 1e-13);
+    } else {
+      const double ux = 0.5 * (s.vx[0] + s.vx[1]), uy = 0.5 * (s.vy[0] + s.vy[1]), uz = 0.5 * (s.vz[0] + s.vz[1]);
+      CHECK(std::abs(dx * ux + dy * uy + dz * uz) <= 1e-12 * std::hypot(dx, dy, dz) * std::hypot(ux, uy, uz));
+    }
+  }
+}

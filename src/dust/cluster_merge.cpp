@@ -89,11 +89,42 @@ void normal_unit_vector(const double n[3], double phi, double e[3]) {
   for (int k = 0; k < 3; ++k) e[k] = c * b1[k] + sn * b2[k];
 }
 
+// The pair's direction for a group in the boundary layer: horizontal, along the principal axis
+// of the group's horizontal velocity covariance (the best one-direction fit of that spread), or
+// normal to U's horizontal part where the group has no horizontal spread. Any unit e conserves
+// momentum and energy (the cross terms cancel); SPEC 6's random e normal to U comes from Vranic
+// et al.'s relativistic pair, which needs equal |p|. Near the ground it gives the two clusters,
+// placed at the group's mean height, vertical velocities of about +/- the whole spread: on the
+// paper's 100 um Bo105 case that multiplied cluster mode's represented grains by 9 at 0.80 s
+// against particle mode, where this axis gives 1.07 (sigma points; 1.19 with 8 sampled
+// clusters; one particle realisation, which scatters by about 10%).
+void horizontal_spread_axis(const ClusterStore& s, const Key* g, const Key* h, const double u[3],
+                            double e[3]) {
+  double cxx = 0.0, cxy = 0.0, cyy = 0.0;
+  for (const Key* k = g; k != h; ++k) {
+    const std::size_t i = k->slot;
+    const double dx = s.vx[i] - u[0], dy = s.vy[i] - u[1];
+    cxx += s.weight[i] * dx * dx;
+    cxy += s.weight[i] * dx * dy;
+    cyy += s.weight[i] * dy * dy;
+  }
+  e[2] = 0.0;
+  if (cxx + cyy > 0.0) {
+    const double phi = 0.5 * std::atan2(2.0 * cxy, cxx - cyy);  // eigenvector of the 2x2 block
+    e[0] = std::cos(phi);
+    e[1] = std::sin(phi);
+    return;
+  }
+  const double uh = std::hypot(u[0], u[1]);
+  e[0] = uh > 0.0 ? -u[1] / uh : 1.0;
+  e[1] = uh > 0.0 ? u[0] / uh : 0.0;
+}
+
 // Merges the group keys[g, h) (n >= 3) into two appended clusters; marks the members removed.
 // Vranic et al. 2015 Sec. 2 (WarpX VelocityCoincidenceThinning): two clusters of weight W/2 at
 // the weighted centre of mass, velocities U +/- a e, U = sum w v / W, a^2 = sum w |v - U|^2 / W
 // (the group's velocity variance, computed about U to avoid cancellation), e a random unit
-// vector normal to U. Then sum w = W, sum w x = W X, sum w v = W U and
+// vector normal to U (horizontal in the boundary layer: horizontal_spread_axis). Then sum w = W, sum w x = W X, sum w v = W U and
 // sum w |v|^2 = W |U|^2 + W a^2, the group's, with the cross terms cancelling in the pair.
 void merge_group(ClusterStore& s, const Key* g, const Key* h, double time_s,
                  boost::random::mt19937_64& rng, std::vector<char>& keep) {
@@ -124,15 +155,19 @@ void merge_group(ClusterStore& s, const Key* g, const Key* h, double time_s,
   boost::random::uniform_real_distribution<double> u01(0.0, 1.0);
   const double r1 = u01(rng), r2 = u01(rng);
   double e[3];
-  const double speed = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-  if (speed > 0.0) {
-    const double n[3] = {u[0] / speed, u[1] / speed, u[2] / speed};
-    normal_unit_vector(n, 2.0 * kPi * r1, e);
-  } else {  // any unit vector: uniform on the sphere (Archimedes: z uniform on [-1, 1])
-    const double z = 2.0 * r1 - 1.0, rho = std::sqrt(std::max(0.0, 1.0 - z * z));
-    e[0] = rho * std::cos(2.0 * kPi * r2);
-    e[1] = rho * std::sin(2.0 * kPi * r2);
-    e[2] = z;
+  if (s.state[g->slot] == ClusterState::boundary_layer) {
+    horizontal_spread_axis(s, g, h, u, e);
+  } else {
+    const double speed = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    if (speed > 0.0) {
+      const double n[3] = {u[0] / speed, u[1] / speed, u[2] / speed};
+      normal_unit_vector(n, 2.0 * kPi * r1, e);
+    } else {  // any unit vector: uniform on the sphere (Archimedes: z uniform on [-1, 1])
+      const double z = 2.0 * r1 - 1.0, rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+      e[0] = rho * std::cos(2.0 * kPi * r2);
+      e[1] = rho * std::sin(2.0 * kPi * r2);
+      e[2] = z;
+    }
   }
 
   const std::size_t first = g->slot;

@@ -385,11 +385,22 @@ struct DustCloud::Impl {
         born_w.push_back(w);
       }
     } else {
-      // The w (N_B + 1) grains replace the impacting w: what stays down goes to the bed.
-      double returned = 0.0;
-      spawn_cluster_mode(b, vr, nb, w, grain_kg, px, py, cls, lift_off_vz, born_v, born_w, returned);
-      if (born_v.empty()) returned -= w;  // the impacting cluster itself comes to rest below
-      give_to_bed(px, py, cls, std::max(0.0, returned) * grain_kg);
+      // The w (N_B + 1) grains replace the impacting w. Of those that stay down, the impacting
+      // grains' share comes to rest on the surface, as the impacting particle does in particle
+      // mode, and can be lifted again; the ejecta's share never left the bed.
+      double returned = 0.0, resting = 0.0;
+      spawn_cluster_mode(b, vr, nb, w, grain_kg, px, py, cls, lift_off_vz, born_v, born_w,
+                         returned, resting);
+      if (born_v.empty()) {
+        s.weight[j] = resting;  // all of w (the shares sum to 1), up to rounding
+      } else if (!(resting > 1e-9 * w)) {
+        returned += resting;  // a grain's billionth is not worth a cluster
+      } else {
+        const std::size_t q = s.add(px, py, 0.0, d, rho_p, resting, ClusterState::deposited,
+                                    s.origin[j], time, cls);
+        put_to_rest(q, time);
+      }
+      give_to_bed(px, py, cls, returned * grain_kg);
     }
 
     if (born_v.empty() || !first_is_rebound) put_to_rest(j, time);
@@ -425,16 +436,18 @@ struct DustCloud::Impl {
   // grains of weight w with mean V_R / (N + 1) and variances V_Ri^2 N / (N + 1)^2 (Eqs. 26,
   // 30). Of each outcome only the grains that leave the ground are spawned: the vertical normal
   // truncated at the lift-off speed, whose share p_up, mean and variance are closed forms
-  // (Johnson, Kotz & Balakrishnan, ch. 13); the rest goes back into the bed. The spawned
-  // clusters (sigma points, or K draws) reproduce that share, mean and covariance.
+  // (Johnson, Kotz & Balakrishnan, ch. 13). The spawned clusters (sigma points, or K draws)
+  // reproduce that share, mean and covariance. Of the grains that stay down, `resting` is the
+  // impacting grains' part, w (1 - p_up) per outcome as for particle mode's grain 0, which
+  // stays on the surface; `returned` is the ejecta's, w N (1 - p_up), which stays in the bed.
   void spawn_cluster_mode(const BombardmentSettings& b, const Vec3& vr, double nb, double w,
                           double grain_kg, double px, double py, int cls, double lift_off_vz,
                           std::vector<Vec3>& born_v, std::vector<double>& born_w,
-                          double& returned) {
+                          double& returned, double& resting) {
     const double taken = take_from_bed(px, py, cls, w * nb * grain_kg);
     const double n = taken / (w * grain_kg);
     const double n0 = std::floor(n), f = n - n0;
-    returned = 0.0;  // grains that stay down
+    returned = resting = 0.0;  // grains that stay down: ejecta, and the impacting grains
     for (int branch = 0; branch < 2; ++branch) {
       const double N = n0 + branch, p = branch == 0 ? 1.0 - f : f;
       if (!(p > 0.0)) continue;
@@ -446,12 +459,13 @@ struct DustCloud::Impl {
           born_v.push_back(m.mean);
           born_w.push_back(grains);
         } else {
-          returned += grains;
+          resting += grains;  // N = 0: the only grain is the impacting one
         }
         continue;
       }
       const dust::TruncatedNormal up = dust::truncated_above(m.mean[2], sz, lift_off_vz);
-      returned += grains * (1.0 - up.share);
+      resting += w * p * (1.0 - up.share);
+      returned += w * N * p * (1.0 - up.share);
       if (!(up.share > 0.0)) continue;
       const Vec3 mean{m.mean[0], m.mean[1], up.mean};
       const Vec3 var{m.variance[0], m.variance[1], up.variance};
