@@ -394,7 +394,7 @@ struct DustCloud::Impl {
       if (born_v.empty()) {
         s.weight[j] = resting;  // all of w (the shares sum to 1), up to rounding
       } else if (!(resting > 1e-9 * w)) {
-        returned += resting;  // a grain's billionth is not worth a cluster
+        returned += resting;  // under a billionth of the impacting weight: not worth a cluster
       } else {
         const std::size_t q = s.add(px, py, 0.0, d, rho_p, resting, ClusterState::deposited,
                                     s.origin[j], time, cls);
