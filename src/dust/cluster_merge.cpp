@@ -125,7 +125,8 @@ void horizontal_spread_axis(const ClusterStore& s, const Key* g, const Key* h, c
 // the weighted centre of mass, velocities U +/- a e, U = sum w v / W, a^2 = sum w |v - U|^2 / W
 // (the group's velocity variance, computed about U to avoid cancellation), e a random unit
 // vector normal to U (horizontal in the boundary layer: horizontal_spread_axis). Then
-// sum w = W, sum w x = W X, sum w v = W U and sum w |v|^2 = W |U|^2 + W a^2, the group's, with the cross terms cancelling in the pair.
+// sum w = W, sum w x = W X, sum w v = W U and sum w |v|^2 = W |U|^2 + W a^2, the group's,
+// with the cross terms cancelling in the pair.
 void merge_group(ClusterStore& s, const Key* g, const Key* h, double time_s,
                  boost::random::mt19937_64& rng, std::vector<char>& keep) {
   double w_total = 0.0, wx[3] = {0, 0, 0}, wv[3] = {0, 0, 0};
