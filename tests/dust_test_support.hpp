@@ -65,6 +65,17 @@ inline dustwake::AirVelocity uniform_air(double ux, double uy, double uz) {
   };
 }
 
+/// 20 m/s upwind of x = 0 (lifts 100 um grains: 6.5 m/s needed), 3 m/s downwind (does not:
+/// the downwind bed keeps its resting clusters), blowing down 1 m/s so that what was lifted
+/// comes back.
+inline void split_wind(const double* p, std::size_t n, double* v) {
+  for (std::size_t i = 0; i < n; ++i) {
+    v[3 * i] = p[3 * i] < 0.0 ? 20.0 : 3.0;
+    v[3 * i + 1] = 0.0;
+    v[3 * i + 2] = -1.0;
+  }
+}
+
 /// One [[dust.cluster]] table.
 inline std::string cluster_toml(double x, double y, double z, double vx, double vy, double vz,
                                 double diameter_um, double weight = 1.0) {

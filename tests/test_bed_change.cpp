@@ -16,6 +16,7 @@
 using dustwake::BedChangeMap;
 using dust_test::grain_mass;
 using dust_test::kRhoP;
+using dust_test::split_wind;
 
 namespace {
 
@@ -28,16 +29,6 @@ std::string bed_case(const std::string& bombardment, const std::string& weights)
 }
 
 const std::string kBombardment = "[dust.bombardment]\nmode = \"particle\"\nbed_cell_m = 1.0\n";
-
-// 20 m/s upwind of x = 0 (lifts 100 um grains: 6.5 m/s needed), 3 m/s downwind (does not),
-// blowing down 1 m/s so that what was lifted comes back.
-void split_wind(const double* p, std::size_t n, double* v) {
-  for (std::size_t i = 0; i < n; ++i) {
-    v[3 * i] = p[3 * i] < 0.0 ? 20.0 : 3.0;
-    v[3 * i + 1] = 0.0;
-    v[3 * i + 2] = -1.0;
-  }
-}
 
 double sum(const std::vector<double>& v) {
   double s = 0.0;

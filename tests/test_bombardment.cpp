@@ -654,16 +654,6 @@ namespace {
 // so that grains lifted off the bed and carried above delta come back.
 const dustwake::AirVelocity kWind = uniform_air(20.0, 0.0, -2.0);
 
-// 20 m/s upwind of x = 0 (lifts 100 um grains), 3 m/s downwind (does not): the downwind part of
-// the bed keeps its resting clusters for the craters to draw on.
-void split_wind(const double* p, std::size_t n, double* v) {
-  for (std::size_t i = 0; i < n; ++i) {
-    v[3 * i] = p[3 * i] < 0.0 ? 20.0 : 3.0;
-    v[3 * i + 1] = 0.0;
-    v[3 * i + 2] = -1.0;
-  }
-}
-
 std::string bombardment_case(const std::string& mode, const std::string& spawning, bool merge,
                              const std::string& weights, double d_um = 100, std::uint64_t seed = 11,
                              const std::string& bombardment_extra = "") {

@@ -663,18 +663,9 @@ Case parse_case(const std::string& toml_text, const std::vector<std::string>& ov
   Section root(rep, &doc, "", CaseTable::root);
   // The preset fills in the keys it covers before any section is read, so its values go
   // through the same range checks as written ones; a key the case or an override sets wins.
-  const std::string preset = root.text("preset", "full");
-  {
-    const std::vector<std::string>& names = preset_names();
-    if (std::find(names.begin(), names.end(), preset) == names.end()) {
-      std::string allowed;  // "\"full\" or \"realtime\""
-      for (std::size_t i = 0; i < names.size(); ++i) {
-        if (i > 0) allowed += i + 1 == names.size() ? " or " : ", ";
-        allowed += "\"" + names[i] + "\"";
-      }
-      root.fail("preset", *doc.get("preset"), "must be " + allowed);
-    }
-  }
+  std::vector<std::pair<std::string, std::string>> presets;
+  for (const std::string& name : preset_names()) presets.emplace_back(name, name);
+  const std::string preset = root.choice<std::string>("preset", "full", presets);
   apply_preset(doc, preset);
   c.preset = preset;
   c.run = read_run(rep, root.subtable("run"));
