@@ -872,13 +872,16 @@ dw_status dw_sim_state_size(const dw_sim* sim, size_t* size) {
 dw_status dw_sim_get_state(const dw_sim* sim, void* buffer, size_t capacity, size_t* size) {
   return guard(sim, "dw_sim_get_state", Access::read, [&] {
     require_pointer(size, "size");
-    const std::string bytes = state_bytes(*sim);
-    if (capacity < bytes.size()) {
-      *size = bytes.size();
+    // The size first, from the undisturbed save (the same length): a refused call must not
+    // restart the wake integrator, as the exact save below does.
+    const std::size_t needed = state_bytes(*sim, dustwake::StateSave::undisturbed).size();
+    if (capacity < needed) {
+      *size = needed;
       fail(DW_ERR_ARGUMENT, "capacity = " + std::to_string(capacity) + " bytes is less than the " +
-                                std::to_string(bytes.size()) + " bytes of the state (now in *size)");
+                                std::to_string(needed) + " bytes of the state (now in *size)");
     }
     require_pointer(buffer, "buffer");
+    const std::string bytes = state_bytes(*sim);
     std::memcpy(buffer, bytes.data(), bytes.size());
     *size = bytes.size();
   });

@@ -191,6 +191,25 @@ TEST_CASE("capi state: get and set roll a handle back, and the rerun repeats the
   CHECK(state_of(sim) == first);
 }
 
+TEST_CASE("capi state: a get_state refused for a small buffer leaves the future untouched") {
+  // An exact save restarts the wake integrator's step control (dustwake.h, State), so a
+  // handle that had one would step on differently; a refused call saves nothing. A tight
+  // tolerance makes ARKODE take several steps per internal step, where its controller's
+  // memory of the last steps (what a restart forgets) sets the next one.
+  std::string text = bombardment_case();
+  const std::string wake = "[wake]\n";
+  text.insert(text.find(wake) + wake.size(), "rtol = 1e-9\n");
+  Handle asked(text), untouched(text);
+  advance(asked, 0.05);
+  advance(untouched, 0.05);
+  unsigned char small[8];
+  size_t size = 0;
+  REQUIRE(dw_sim_get_state(asked, small, sizeof small, &size) == DW_ERR_ARGUMENT);
+  advance(asked, 0.12);
+  advance(untouched, 0.12);
+  CHECK(state_of(asked) == state_of(untouched));
+}
+
 TEST_CASE("capi state: damaged, truncated and foreign states are refused and change nothing") {
   Handle sim(bombardment_case());
   advance(sim, 0.05);
