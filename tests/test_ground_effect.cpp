@@ -44,8 +44,8 @@ static void check_ground_effect(const dustwake::GroundEffectResult& ge) {
     // (6.7% down to 1.6%), so the order of the upper heights is not resolved. Reported, not
     // asserted, until the scatter is brought below the effect. Longer windows do not resolve
     // it: with 64 revolutions per height (means over the last 32) the ratios are 1.074,
-    // 1.002, 0.975 and 0.979 at z/R = 0.75, 1, 1.5 and 2, and two 32-revolution means of the
-    // same hover out of ground effect, from different starts, differ by 2.2%.
+    // 1.002, 0.975 and 0.979 at z/R = 0.75, 1, 1.5 and 2, and two 32-revolution means of one
+    // hover out of ground effect, at collectives that differ only in rounding, differ by 2.2%.
     WARN(p.thrust_ratio_constant_power > 1.0);
     WARN(p.thrust_ratio_constant_power < previous);
     previous = p.thrust_ratio_constant_power;
