@@ -8,9 +8,16 @@
 // Checked: what the model guarantees whatever the noise of one realisation - the budget, the
 // ledgers, and the growth rate of the represented grains in the exponential phase, within 10%
 // (four particle-mode seeds gave 28.7 to 29.9 1/s over 0.80-0.85 s; cluster mode measured 27.1
-// against this seed's 28.1). Reported with WARN: the issue's 10% agreement of the counts
+// against this seed's 28.1), and the 0.1 L1 of the heights in the paper's 0.25 m bins (all of
+// the weight is in the first). Reported with WARN: the issue's 10% agreement of the counts
 // (measured 0.995, 0.994 and 0.895 at 0.75, 0.80 and 0.85 s; the four seeds scatter by about
-// +-10% at 0.80 s) and the 0.1 L1 agreement of the speed histograms (0.24, 0.16, 0.13).
+// +-10% at 0.80 s), and the 0.1 L1 of the speed histograms (0.24, 0.16, 0.13) and of the
+// heights in octaves (0.26, 0.21, 0.26). The speed miss is cluster mode's own realisation
+// noise: at this budget two cluster-mode seeds differ by 0.10-0.29 in speed L1, two particle
+// seeds by 0.02-0.03. The height miss is a bias of the merge, whose pair sits at its group's
+// mean height (0.5 m cells over grains that hop within 6 cm; particle seeds agree to 0.016):
+// cells in octaves of height remove it (0.05-0.18) but turn the counts from 4-41% high to
+// 9-31% low (three seeds, velocity-grid flow), so they are not used yet.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -39,6 +46,31 @@ double l1(const dustwake::DustHistogram& a, const dustwake::DustHistogram& b) {
   for (std::size_t k = 0; k < std::max(a.fraction.size(), b.fraction.size()); ++k)
     s += std::abs((k < a.fraction.size() ? a.fraction[k] : 0.0) -
                   (k < b.fraction.size() ? b.fraction[k] : 0.0));
+  return s;
+}
+
+// Weighted fractions of the mobilised grains by height in octaves: below 0.5 mm, 0.5-1 mm,
+// ..., 0.256-0.512 m, above. The paper's 0.25 m bins (Fig. 17, the recorder's) hold all of
+// this case's weight in their first bin, so they cannot tell the modes apart; grains hop
+// within millimetres to centimetres of the bed.
+std::vector<double> height_octaves(const dustwake::DustCloud& cloud) {
+  std::vector<double> f(12, 0.0);
+  double total = 0.0;
+  const dustwake::ClusterStore& s = cloud.clusters();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (!dustwake::is_mobilised(s.state[i])) continue;
+    std::size_t k = 0;
+    for (double edge = 0.0005; k < 11 && s.z[i] >= edge; edge *= 2.0) ++k;
+    f[k] += s.weight[i];
+    total += s.weight[i];
+  }
+  for (double& x : f) x = total > 0.0 ? x / total : 0.0;
+  return f;
+}
+
+double l1(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) s += std::abs(a[k] - b[k]);
   return s;
 }
 
@@ -84,12 +116,14 @@ TEST_CASE("bombardment modes: cluster mode against particle mode on the Bo105 10
       dustwake::sim::mobilised_histograms(P, sim.time(), hp, sp);
       dustwake::sim::mobilised_histograms(C, sim.time(), hc, sc);
       const double height_l1 = l1(hp[0], hc[0]), speed_l1 = l1(sp[0], sc[0]);
+      const double octave_l1 = l1(height_octaves(P), height_octaves(C));
       MESSAGE("t = " << sim.time() << " s: represented grains particle " << gp << " (clusters "
                      << P.clusters().size() << "), cluster " << gc << " (clusters "
                      << C.clusters().size() << "), ratio " << gc / gp << "; L1 heights "
-                     << height_l1 << ", speeds " << speed_l1);
+                     << height_l1 << " (in octaves " << octave_l1 << "), speeds " << speed_l1);
       WARN(std::abs(gc / gp - 1.0) <= 0.10);
       WARN(speed_l1 <= 0.1);
+      WARN(octave_l1 <= 0.1);
       CHECK(height_l1 <= 0.1);
       ++next;
     }
