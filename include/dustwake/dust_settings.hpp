@@ -89,9 +89,7 @@ struct BombardmentSettings {
 struct MergeSettings {
   long budget = 1000000;          ///< budget: live clusters above which a pass merges, [10, 1e9]
   long per_cell_cap = 64;         ///< per_cell_cap: clusters per cell, class and state, [3, 1e9]
-  /// cell_size_m: spatial cell edge, m, (0, 1000]; in the boundary layer the vertical cell is
-  /// an octave of height instead (grains hop within centimetres of the bed)
-  double cell_size_m = 0.5;
+  double cell_size_m = 0.5;       ///< cell_size_m: spatial cell edge, m, (0, 1000]
   double velocity_bin_mps = 1.0;  ///< velocity_bin_mps: velocity cell edge, m/s, (0, 1000]
 };
 
