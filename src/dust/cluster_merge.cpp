@@ -2,8 +2,8 @@
 //
 // One sweep: key every eligible cluster by (size class, state, spatial cell, velocity cell),
 // sort the keys (then id, for a strict order), and merge each run of equal keys and equal
-// diameter and density bits of >= 3 members into two clusters. O(n log n) in the eligible
-// count; the key array and the keep mask are the only allocations, one each per call.
+// diameter and density bits of >= 3 members into two clusters. O(n log n) in the eligible count; the key
+// array and the keep mask are the only allocations, one each per call.
 #include "dust/cluster_merge.hpp"
 
 #include <algorithm>
@@ -108,11 +108,10 @@ void normal_unit_vector(const double n[3], double phi, double e[3]) {
 // cancel); SPEC 6's random e normal to U comes from Vranic et al.'s relativistic pair, which
 // needs equal |p|. Near the ground a random e gives a ground-hopping group's pair vertical
 // velocities of about +/- its whole spread, horizontal spread included. Measured on the
-// paper's 100 um Bo105 case (budget 3e4; cluster mode's grains over particle mode's at 0.80
-// s): random e normal to U 9 (one seed), the principal axis in 0.5 m cells 1.5 (one seed),
-// e horizontal along the horizontal principal axis in 0.5 m cells 1.15 (mean of three seeds,
-// against three particle seeds), this axis in octave cells (octave_of) 0.84 (seven seeds),
-// with L1 of the heights in octaves 0.26 -> 0.11 and of the speeds 0.16 -> 0.13.
+// paper's 100 um Bo105 case (budget 3e4, three seeds, cluster/particle grains at 0.75-0.85
+// s): random e normal to U 9 times too many at 0.80 s; the principal axis in 0.5 m cells
+// 1.5 times; e horizontal along the horizontal principal axis 1.04-1.41; the principal axis
+// in octave cells (octave_of) 0.85-1.07, with the speed and octave-height L1 lowest too.
 void principal_spread_axis(const ClusterStore& s, const Key* g, const Key* h, const double u[3],
                            double e[3]) {
   Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
@@ -138,8 +137,8 @@ void principal_spread_axis(const ClusterStore& s, const Key* g, const Key* h, co
 // the weighted centre of mass, velocities U +/- a e, U = sum w v / W, a^2 = sum w |v - U|^2 / W
 // (the group's velocity variance, computed about U to avoid cancellation), e a random unit
 // vector normal to U (in the boundary layer the spread's principal axis instead:
-// principal_spread_axis). Then sum w = W, sum w x = W X, sum w v = W U and
-// sum w |v|^2 = W |U|^2 + W a^2, the group's, with the cross terms cancelling in the pair.
+// principal_spread_axis). Then sum w = W, sum w x = W X, sum w v = W U and sum w |v|^2 = W |U|^2 + W a^2, the group's,
+// with the cross terms cancelling in the pair.
 void merge_group(ClusterStore& s, const Key* g, const Key* h, double time_s,
                  boost::random::mt19937_64& rng, std::vector<char>& keep) {
   double w_total = 0.0, wx[3] = {0, 0, 0}, wv[3] = {0, 0, 0};
