@@ -7,14 +7,17 @@
 //
 // Checked: what the model guarantees whatever the noise of one realisation - the budget, the
 // ledgers, and the growth rate of the represented grains in the exponential phase, within 10%
-// (four particle-mode seeds gave 28.7 to 29.9 1/s over 0.80-0.85 s; cluster mode measured 27.4
+// (four particle-mode seeds gave 28.7 to 29.9 1/s over 0.80-0.85 s; cluster mode measured 27.1
 // against this seed's 28.1), and the 0.1 L1 of the heights in the paper's 0.25 m bins (all of
 // the weight is in the first). Reported with WARN: the 10% agreement of the counts
-// (measured 0.81, 0.78 and 0.76 at 0.75, 0.80 and 0.85 s; particle seeds scatter by about
-// +-10%, and seven cluster seeds average 0.78-0.88 of the particle mean), and the 0.1 L1 of
-// the speed histograms (0.14, 0.18, 0.14) and of the heights in octaves (0.10, 0.18, 0.12).
-// The speed miss is mostly cluster mode's own realisation noise: at this budget pairs of
-// seven cluster-mode seeds differ by 0.05-0.26 in speed L1, particle seeds by 0.02-0.05.
+// (measured 0.995, 0.994 and 0.895 at 0.75, 0.80 and 0.85 s; the four seeds scatter by about
+// +-10% at 0.80 s), and the 0.1 L1 of the speed histograms (0.24, 0.16, 0.13) and of the
+// heights in octaves (0.26, 0.21, 0.26). The speed miss is cluster mode's own realisation
+// noise: at this budget two cluster-mode seeds differ by 0.10-0.29 in speed L1, two particle
+// seeds by 0.02-0.03. The height miss is a bias of the merge, whose pair sits at its group's
+// mean height (0.5 m cells over grains that hop within 6 cm; particle seeds agree to 0.016):
+// cells in octaves of height remove it (0.05-0.18) but turn the counts from 4-41% high to
+// 9-31% low (three seeds, velocity-grid flow), so they are not used yet.
 #include <doctest/doctest.h>
 
 #include <algorithm>

@@ -378,26 +378,24 @@ TEST_CASE("dust merge: clusters of one class but other diameter bits merge apart
   CHECK(worst_change(before, s) < 1e-12);
 }
 
-TEST_CASE("dust merge: a boundary-layer pair lies along its group's principal axis of spread") {
-  // 80 clusters of equal weight in one cell and velocity bin (over the cap of 64), velocities
-  // U +/- 0.3 d +/- 0.1 f with d = (cos 20 cos 30, cos 20 sin 30, sin 20) and f a unit vector
-  // normal to d, each sign pattern 20 times: the covariance is exactly 0.09 d d^T + 0.01 f f^T,
-  // so its principal axis is d, 20 deg out of the horizontal. An airborne group of the same
-  // velocities keeps SPEC 6's pair normal to U.
-  const double c20 = std::cos(kPi / 9.0), s20 = std::sin(kPi / 9.0);
+TEST_CASE("dust merge: a boundary-layer pair spreads horizontally, along the group's principal horizontal axis") {
+  // 80 clusters in one cell and velocity bin (over the cap of 64): horizontal velocities spread
+  // along the direction (cos 30 deg, sin 30 deg) by +/- 0.3 m/s, vertical ones by +/- 0.2 m/s.
+  // An airborne group of the same velocities keeps SPEC 6's pair normal to U.
   const double c30 = std::cos(kPi / 6.0), s30 = std::sin(kPi / 6.0);
-  const double d[3] = {c20 * c30, c20 * s30, s20}, f[3] = {-s30, c30, 0.0};
   for (const ClusterState state : {ClusterState::boundary_layer, ClusterState::airborne}) {
     CAPTURE(int(state));
     ClusterStore s;
-    double e2 = 0.0;
+    double w_sum = 0.0, e2 = 0.0, vz_sum = 0.0;
     for (int i = 0; i < 80; ++i) {
-      const double a = (i % 2 ? 0.3 : -0.3), b = (i % 4 < 2 ? 0.1 : -0.1);
-      const std::size_t j = s.add(0.1, 0.2, 0.01, 1e-4, 2650.0, 1.0, state, ClusterOrigin::ejected, 0.0, 0);
-      s.vx[j] = 5.4 + a * d[0] + b * f[0];
-      s.vy[j] = 0.4 + a * d[1] + b * f[1];
-      s.vz[j] = 0.4 + a * d[2] + b * f[2];
-      e2 += s.vx[j] * s.vx[j] + s.vy[j] * s.vy[j] + s.vz[j] * s.vz[j];
+      const double a = (i % 2 ? 0.3 : -0.3), b = (i % 4 < 2 ? 0.2 : -0.2), w = 1.0 + (i % 3);
+      const std::size_t j = s.add(0.1, 0.2, 0.1, 1e-4, 2650.0, w, state, ClusterOrigin::ejected, 0.0, 0);
+      s.vx[j] = 5.4 + a * c30;
+      s.vy[j] = 0.4 + a * s30;
+      s.vz[j] = 0.4 + b;
+      w_sum += w;
+      vz_sum += w * s.vz[j];
+      e2 += w * (s.vx[j] * s.vx[j] + s.vy[j] * s.vy[j] + s.vz[j] * s.vz[j]);
     }
     MergeSettings m;
     m.velocity_bin_mps = 10.0;  // one bin and one cell, wherever their random origins fall
@@ -406,54 +404,19 @@ TEST_CASE("dust merge: a boundary-layer pair lies along its group's principal ax
     merge_clusters(s, m, 1.0, rng);
     REQUIRE(s.size() == 2);
     const double dx = s.vx[0] - s.vx[1], dy = s.vy[0] - s.vy[1], dz = s.vz[0] - s.vz[1];
-    const double pair_e2 = 40.0 * (s.vx[0] * s.vx[0] + s.vy[0] * s.vy[0] + s.vz[0] * s.vz[0] +
-                                   s.vx[1] * s.vx[1] + s.vy[1] * s.vy[1] + s.vz[1] * s.vz[1]);
+    const double pair_e2 = 0.5 * w_sum * (s.vx[0] * s.vx[0] + s.vy[0] * s.vy[0] + s.vz[0] * s.vz[0] +
+                                          s.vx[1] * s.vx[1] + s.vy[1] * s.vy[1] + s.vz[1] * s.vz[1]);
     CHECK(pair_e2 == doctest::Approx(e2).epsilon(1e-13));  // energy, whatever the direction
-    const double dv = std::hypot(dx, dy, dz);
     if (state == ClusterState::boundary_layer) {
-      // The difference is parallel to d: its cross product with d vanishes.
-      const double cx = dy * d[2] - dz * d[1], cy = dz * d[0] - dx * d[2], cz = dx * d[1] - dy * d[0];
-      CHECK(std::hypot(cx, cy, cz) <= 1e-12 * dv);
-      CHECK(std::abs(dz) == doctest::Approx(s20 * dv).epsilon(1e-12));  // vertical spread kept
+      // No vertical spread: both at the group's mean vertical velocity; the difference lies
+      // along the principal axis (30 deg) of the horizontal spread.
+      CHECK(s.vz[0] == doctest::Approx(vz_sum / w_sum).epsilon(1e-13));
+      CHECK(s.vz[1] == doctest::Approx(vz_sum / w_sum).epsilon(1e-13));
+      CHECK(std::abs(dx * s30 - dy * c30) <= 1e-12 * std::hypot(dx, dy));
+      CHECK(std::abs(dz) <= 1e-13);
     } else {
       const double ux = 0.5 * (s.vx[0] + s.vx[1]), uy = 0.5 * (s.vy[0] + s.vy[1]), uz = 0.5 * (s.vz[0] + s.vz[1]);
-      CHECK(std::abs(dx * ux + dy * uy + dz * uz) <= 1e-12 * dv * std::hypot(ux, uy, uz));
-    }
-  }
-}
-
-TEST_CASE("dust merge: boundary-layer clusters merge within an octave of height") {
-  // One 10 m cell and velocity bin; 6 boundary-layer clusters at 2 mm and 6 at 30 mm (four
-  // octaves apart, so apart whatever the random shift of the octave cells): they merge into
-  // one pair per height, each at its own height. Airborne clusters at the same heights share one linear cell and merge into one pair.
-  for (const ClusterState state : {ClusterState::boundary_layer, ClusterState::airborne}) {
-    CAPTURE(int(state));
-    ClusterStore s;
-    for (int i = 0; i < 12; ++i) {
-      const double z = i < 6 ? 0.002 : 0.030;
-      const std::size_t j = s.add(0.1, 0.2, z, 1e-4, 2650.0, 1.0, state, ClusterOrigin::ejected, 0.0, 0);
-      s.vx[j] = 5.0 + 0.01 * i;
-      s.vy[j] = 0.5;
-      s.vz[j] = 0.2;
-    }
-    MergeSettings m;
-    m.velocity_bin_mps = 10.0;
-    m.cell_size_m = 10.0;
-    m.per_cell_cap = 3;
-    boost::random::mt19937_64 rng(5);
-    merge_clusters(s, m, 1.0, rng);
-    if (state == ClusterState::boundary_layer) {
-      REQUIRE(s.size() == 4);
-      int low = 0, high = 0;
-      for (std::size_t i = 0; i < s.size(); ++i) {
-        low += std::abs(s.z[i] - 0.002) < 1e-15 ? 1 : 0;
-        high += std::abs(s.z[i] - 0.030) < 1e-15 ? 1 : 0;
-      }
-      CHECK(low == 2);
-      CHECK(high == 2);
-    } else {
-      REQUIRE(s.size() == 2);
-      CHECK(s.z[0] == doctest::Approx(0.016).epsilon(1e-12));
+      CHECK(std::abs(dx * ux + dy * uy + dz * uz) <= 1e-12 * std::hypot(dx, dy, dz) * std::hypot(ux, uy, uz));
     }
   }
 }

@@ -12,7 +12,6 @@
 #include <cstring>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
 #include <boost/random/uniform_real_distribution.hpp>
 
 #include "dust/grain_physics.hpp"
@@ -39,18 +38,6 @@ bool same_grain(const ClusterStore& s, std::size_t i, std::size_t j) {
 std::int32_t cell_of(double v, double inv_edge, double shift) {
   const double c = std::floor(v * inv_edge + shift);
   return static_cast<std::int32_t>(std::clamp(c, -1e9, 1e9));
-}
-
-// The vertical cell of a cluster in the boundary layer: octaves of height above
-// kOctaveFloorM, `scale` octaves a cell, the origin shifted by `shift` of a cell. Grains hop
-// within millimetres to centimetres of the bed, where the log-law wind grows with ln z: in
-// linear cells (0.5 m) one group held grains 2 mm and 30 mm up, and its pair sat at their
-// mean height. On the 100 um Bo105 case (budget 3e4) that put too much weight at 4-16 mm
-// (L1 of the heights in octaves 0.15-0.37 against particle mode, whose seeds agree to 0.016).
-constexpr double kOctaveFloorM = 1e-4;
-std::int32_t octave_of(double z, double scale, double shift) {
-  const double octave = std::log2(std::max(z, kOctaveFloorM) / kOctaveFloorM);
-  return static_cast<std::int32_t>(std::clamp(std::floor(octave / scale + shift), -1e9, 1e9));
 }
 
 // 24 bits of a hash of the diameter and density bits (the SplitMix64 finaliser, Steele, Lea &
@@ -102,42 +89,43 @@ void normal_unit_vector(const double n[3], double phi, double e[3]) {
   for (int k = 0; k < 3; ++k) e[k] = c * b1[k] + sn * b2[k];
 }
 
-// The pair's direction for a group in the boundary layer: the principal axis of the group's
-// velocity covariance (the best one-direction fit of its spread), or horizontal and normal to
-// U where the group has no spread. Any unit e conserves momentum and energy (the cross terms
-// cancel); SPEC 6's random e normal to U comes from Vranic et al.'s relativistic pair, which
-// needs equal |p|. Near the ground a random e gives a ground-hopping group's pair vertical
-// velocities of about +/- its whole spread, horizontal spread included. Measured on the
-// paper's 100 um Bo105 case (budget 3e4, three seeds, cluster/particle grains at 0.75-0.85
-// s): random e normal to U 9 times too many at 0.80 s; the principal axis in 0.5 m cells
-// 1.5 times; e horizontal along the horizontal principal axis 1.04-1.41; the principal axis
-// in octave cells (octave_of) 0.85-1.07, with the speed and octave-height L1 lowest too.
-void principal_spread_axis(const ClusterStore& s, const Key* g, const Key* h, const double u[3],
-                           double e[3]) {
-  Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+// The pair's direction for a group in the boundary layer: horizontal, along the principal axis
+// of the group's horizontal velocity covariance (the best one-direction fit of that spread), or
+// normal to U's horizontal part where the group has no horizontal spread. Any unit e conserves
+// momentum and energy (the cross terms cancel); SPEC 6's random e normal to U comes from Vranic
+// et al.'s relativistic pair, which needs equal |p|. Near the ground it gives the two clusters,
+// placed at the group's mean height, vertical velocities of about +/- the whole spread: on the
+// paper's 100 um Bo105 case that multiplied cluster mode's represented grains by 9 at 0.80 s
+// against particle mode, where this axis gives 1.07 (sigma points; 1.19 with 8 sampled
+// clusters; one particle realisation, which scatters by about 10%).
+void horizontal_spread_axis(const ClusterStore& s, const Key* g, const Key* h, const double u[3],
+                            double e[3]) {
+  double cxx = 0.0, cxy = 0.0, cyy = 0.0;
   for (const Key* k = g; k != h; ++k) {
     const std::size_t i = k->slot;
-    const Eigen::Vector3d d(s.vx[i] - u[0], s.vy[i] - u[1], s.vz[i] - u[2]);
-    c.noalias() += s.weight[i] * d * d.transpose();
+    const double dx = s.vx[i] - u[0], dy = s.vy[i] - u[1];
+    cxx += s.weight[i] * dx * dx;
+    cxy += s.weight[i] * dx * dy;
+    cyy += s.weight[i] * dy * dy;
   }
-  if (c.trace() > 0.0) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(c);
-    const Eigen::Vector3d axis = eig.eigenvectors().col(2);  // eigenvalues ascend
-    for (int k = 0; k < 3; ++k) e[k] = axis[k];
+  e[2] = 0.0;
+  if (cxx + cyy > 0.0) {
+    const double phi = 0.5 * std::atan2(2.0 * cxy, cxx - cyy);  // eigenvector of the 2x2 block
+    e[0] = std::cos(phi);
+    e[1] = std::sin(phi);
     return;
   }
   const double uh = std::hypot(u[0], u[1]);
   e[0] = uh > 0.0 ? -u[1] / uh : 1.0;
   e[1] = uh > 0.0 ? u[0] / uh : 0.0;
-  e[2] = 0.0;
 }
 
 // Merges the group keys[g, h) (n >= 3) into two appended clusters; marks the members removed.
 // Vranic et al. 2015 Sec. 2 (WarpX VelocityCoincidenceThinning): two clusters of weight W/2 at
 // the weighted centre of mass, velocities U +/- a e, U = sum w v / W, a^2 = sum w |v - U|^2 / W
 // (the group's velocity variance, computed about U to avoid cancellation), e a random unit
-// vector normal to U (in the boundary layer the spread's principal axis instead:
-// principal_spread_axis). Then sum w = W, sum w x = W X, sum w v = W U and sum w |v|^2 = W |U|^2 + W a^2, the group's,
+// vector normal to U (horizontal in the boundary layer: horizontal_spread_axis). Then
+// sum w = W, sum w x = W X, sum w v = W U and sum w |v|^2 = W |U|^2 + W a^2, the group's,
 // with the cross terms cancelling in the pair.
 void merge_group(ClusterStore& s, const Key* g, const Key* h, double time_s,
                  boost::random::mt19937_64& rng, std::vector<char>& keep) {
@@ -169,7 +157,7 @@ void merge_group(ClusterStore& s, const Key* g, const Key* h, double time_s,
   const double r1 = u01(rng), r2 = u01(rng);
   double e[3];
   if (s.state[g->slot] == ClusterState::boundary_layer) {
-    principal_spread_axis(s, g, h, u, e);
+    horizontal_spread_axis(s, g, h, u, e);
   } else {
     const double speed = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     if (speed > 0.0) {
@@ -234,9 +222,7 @@ MergeStatistics merge_clusters(ClusterStore& s, const MergeSettings& m, double t
       if (!is_mergeable(s, i)) continue;
       const std::int32_t c[6] = {
           cell_of(s.x[i], inv_h, shift[0]),  cell_of(s.y[i], inv_h, shift[1]),
-          s.state[i] == ClusterState::boundary_layer ? octave_of(s.z[i], scale, shift[2])
-                                                     : cell_of(s.z[i], inv_h, shift[2]),
-          cell_of(s.vx[i], inv_b, shift[3]),
+          cell_of(s.z[i], inv_h, shift[2]),  cell_of(s.vx[i], inv_b, shift[3]),
           cell_of(s.vy[i], inv_b, shift[4]), cell_of(s.vz[i], inv_b, shift[5])};
       const auto grain_state = std::int32_t(grain_hash(s, i) << 8 | std::uint64_t(s.state[i]));
       keys.push_back(Key{{pack(s.size_class[i], grain_state), pack(c[0], c[1]), pack(c[2], c[3]),

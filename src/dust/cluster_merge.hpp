@@ -1,7 +1,7 @@
 // Cluster merging: keeps the live cluster count under a budget (SPEC 6).
 //
-// Clusters of one size class and one state that share a spatial cell (in the boundary layer
-// vertically an octave of height, not cell_size_m) and a velocity cell are merged by the velocity-coincidence pair merge of particle-in-cell codes (Vranic et al. 2015,
+// Clusters of one size class and one state that share a spatial cell and a velocity cell are
+// merged by the velocity-coincidence pair merge of particle-in-cell codes (Vranic et al. 2015,
 // Comput. Phys. Commun. 191, 65; WarpX's VelocityCoincidenceThinning): a group of n >= 3
 // becomes two clusters of half its weight each, at its weighted centre of mass, with
 // velocities U +/- a e. Weight, centre of mass, momentum and kinetic energy of every
