@@ -17,7 +17,10 @@
 // seeds by 0.02-0.03. The height miss is a bias of the merge, whose pair sits at its group's
 // mean height (0.5 m cells over grains that hop within 6 cm; particle seeds agree to 0.016):
 // cells in octaves of height remove it (0.05-0.18) but turn the counts from 4-41% high to
-// 9-31% low (three seeds, velocity-grid flow), so they are not used yet.
+// 9-31% low (three seeds, velocity-grid flow). With the pair along the group's 3-D principal
+// axis as well, seven seeds gave 0.11 in heights, 0.13 in speeds and 0.78-0.88 of the grains,
+// but the 30 s long run then held 1.76e6 live clusters against its budget of 1e6 at 13.7 s
+// (octave groups are too small for the four budget sweeps), so neither is used yet.
 #include <doctest/doctest.h>
 
 #include <algorithm>
