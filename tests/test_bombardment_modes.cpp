@@ -44,12 +44,16 @@ dustwake::Case held(dustwake::Case c, const std::vector<double>& collective_deg)
   return c;
 }
 
-double l1(const dustwake::DustHistogram& a, const dustwake::DustHistogram& b) {
+// L1 distance of two fraction vectors; a missing bin of the shorter one counts as 0.
+double l1(const std::vector<double>& a, const std::vector<double>& b) {
   double s = 0.0;
-  for (std::size_t k = 0; k < std::max(a.fraction.size(), b.fraction.size()); ++k)
-    s += std::abs((k < a.fraction.size() ? a.fraction[k] : 0.0) -
-                  (k < b.fraction.size() ? b.fraction[k] : 0.0));
+  for (std::size_t k = 0; k < std::max(a.size(), b.size()); ++k)
+    s += std::abs((k < a.size() ? a[k] : 0.0) - (k < b.size() ? b[k] : 0.0));
   return s;
+}
+
+double l1(const dustwake::DustHistogram& a, const dustwake::DustHistogram& b) {
+  return l1(a.fraction, b.fraction);
 }
 
 // Weighted fractions of the mobilised grains by height in octaves: below 0.5 mm, 0.5-1 mm,
@@ -69,12 +73,6 @@ std::vector<double> height_octaves(const dustwake::DustCloud& cloud) {
   }
   for (double& x : f) x = total > 0.0 ? x / total : 0.0;
   return f;
-}
-
-double l1(const std::vector<double>& a, const std::vector<double>& b) {
-  double s = 0.0;
-  for (std::size_t k = 0; k < a.size(); ++k) s += std::abs(a[k] - b[k]);
-  return s;
 }
 
 }  // namespace
