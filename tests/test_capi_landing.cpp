@@ -9,19 +9,24 @@
 // constant power (T v held) that is their Eq. 1, T_IGE/T_OGE = 1/k. A simulator holds the
 // collective instead, so the thrust follows blade-element theory (uniform inflow, linear
 // twist, lift slope a, solidity sigma): C_T = (sigma a / 2)(theta_75 / 3 - lambda / 2), with
-// the hover momentum inflow lambda = k sqrt(C_T / 2). Holding theta_75, the gain g = C_T /
-// C_T,OGE solves g = 1 + beta (1 - k sqrt(g)), beta = sigma a / (4 sqrt(2 C_T,OGE)): 1.19 at
-// z/R = 0.5 for the Bo105 where Eq. 1 says 1.33. The model leaves out tip loss and the
-// non-uniform inflow (an induced-power factor of 1.15 instead of 1 would raise g at 0.5R by
-// 1.7%); the tolerances below say what they cover.
+// the hover inflow lambda = kappa k sqrt(C_T / 2), kappa the induced-power factor. Holding
+// theta_75, the gain g = C_T / C_T,OGE solves g = 1 + beta (1 - k sqrt(g)),
+// beta = kappa sigma a / (4 sqrt(2 C_T,OGE)): 1.19 at z/R = 0.5 for the Bo105 where Eq. 1
+// says 1.33. kappa comes from blade-element momentum theory with Prandtl's tip loss at the
+// trimmed collective (tests/reference/bemt.hpp: 1.09), which raises g at 0.5R by 1%; the
+// curve still leaves out how the inflow's shape changes near the ground, and the tolerances
+// below say what they cover.
 //
-// The wake is short (4 turns at 30 deg steps) to keep the test under a minute on one core;
-// its ground effect in a steady hover at 0.5R is within 1-2% of the curve. In the descent
-// (1.23 m/s, 0.11 of the hover induced velocity) the free wake lags the quasi-steady curve:
-// above 1R the measured gain is about a per cent where the curve says 2-4%, and below 0.8R it
-// catches up. The descent itself raises the thrust by about 7% at this collective (the
-// air coming up through the disk), so gains in the descent are taken against the descent's
-// own thrust high above the ground, not against the hover.
+// The free wake is short (4 turns at 30 deg steps) to keep the test under a minute on one
+// core. In the steady hover at 0.5R its gain is 4.7% above the curve: the collective comes
+// from the trim out of ground effect, where the far wake (wake.far_wake_turns) lowers the
+// thrust at a given collective (the trim comes to 8.28 deg), while at 0.5R the free wake is
+// on the ground and no far wake is built. Before the far wake the hover was 1-2%
+// from the curve. In the descent (1.23 m/s, 0.11 of the hover induced velocity) the measured
+// gains are within 2.2% of the quasi-steady curve (-1.3%, -2.2% and +0.8% in the bands
+// [1, 1.5], [0.8, 1] and [0.5, 0.8] R). The descent itself raises the thrust by about 7% at
+// this collective (the air coming up through the disk), so gains in the descent are taken
+// against the descent's own thrust high above the ground, not against the hover.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -30,6 +35,8 @@
 #include <vector>
 
 #include "dustwake.h"
+#include "dustwake/case.hpp"
+#include "reference/bemt.hpp"
 
 namespace {
 
@@ -64,8 +71,8 @@ double inflow_ratio(double z_over_R) { return 1.0 - 1.0 / (16.0 * z_over_R * z_o
 double cheeseman_bennett(double z_over_R) { return 1.0 / inflow_ratio(z_over_R); }
 
 // The gain at constant collective: g = 1 + beta (1 - k sqrt(g)), solved for sqrt(g).
-double constant_collective_gain(double z_over_R, double ct_oge) {
-  const double beta = kSolidity * kLiftSlope / (4.0 * std::sqrt(2.0 * ct_oge));
+double constant_collective_gain(double z_over_R, double ct_oge, double kappa) {
+  const double beta = kappa * kSolidity * kLiftSlope / (4.0 * std::sqrt(2.0 * ct_oge));
   const double bk = beta * inflow_ratio(z_over_R);
   const double s = 0.5 * (-bk + std::sqrt(bk * bk + 4.0 * (1.0 + beta)));
   return s * s;
@@ -105,6 +112,12 @@ TEST_CASE("landing approach through the C API: at constant collective the thrust
   const double omega_r = 424.0 * 2.0 * 3.14159265358979323846 / 60.0 * kRadius;
   const double ct_oge = kWeight / (1.225 * 3.14159265358979323846 * kRadius * kRadius *
                                    omega_r * omega_r);
+  // The rotor's induced-power factor by BEMT at the trimmed collective: P_i / (T v_h).
+  const dustwake::Case parsed = dustwake::parse_case(text, {}, "landing approach");
+  const auto bemt = dustwake::reference::bemt_hover(parsed.rotors[0], parsed.air, collective);
+  const double v_h = std::sqrt(bemt.thrust_N / (2.0 * 1.225 * 3.14159265358979323846 *
+                                                kRadius * kRadius));
+  const double kappa = bemt.induced_power_W / (bemt.thrust_N * v_h);
   // The descent's reference high above the ground, and the bands compared with it.
   Band high{1.5, 2.5}, bands[] = {{1.0, 1.5}, {0.8, 1.0}, {0.5, 0.8}};
   double hold_sum = 0.0, worst_transmittance = 1.0, worst_depth = 0.0;
@@ -137,7 +150,7 @@ TEST_CASE("landing approach through the C API: at constant collective the thrust
       for (Band* b : {&high, &bands[0], &bands[1], &bands[2]})
         if (z_over_R >= b->lo && z_over_R <= b->hi) {
           b->thrust_sum += thrust;
-          b->curve_sum += constant_collective_gain(z_over_R, ct_oge);
+          b->curve_sum += constant_collective_gain(z_over_R, ct_oge, kappa);
           ++b->frames;
         }
     }
@@ -156,8 +169,9 @@ TEST_CASE("landing approach through the C API: at constant collective the thrust
 
   // The hover at 0.5R against the trimmed thrust out of ground effect at this collective.
   const double hold_gain = hold_sum / hold_frames / kWeight;
-  const double hold_curve = constant_collective_gain(0.5, ct_oge);
-  MESSAGE("collective " << collective << " deg, C_T,OGE " << ct_oge << "; hover at z/R = 0.5: "
+  const double hold_curve = constant_collective_gain(0.5, ct_oge, kappa);
+  MESSAGE("collective " << collective << " deg, C_T,OGE " << ct_oge << ", kappa (BEMT) "
+                        << kappa << "; hover at z/R = 0.5: "
                         << "T/T_OGE " << hold_gain << ", constant-collective curve "
                         << hold_curve << " (Eq. 1 at constant power: "
                         << cheeseman_bennett(0.5) << "), difference "
@@ -177,8 +191,8 @@ TEST_CASE("landing approach through the C API: at constant collective the thrust
   const double low_gain = low.thrust() / high.thrust(), low_curve = low.curve() / high.curve();
   // The thrust rises as the hub nears the ground: below 0.8R by more than the wake's scatter
   // (about 2%), and by the curve's rise within 6% (the scatter, the curve's simplifications
-  // and the descending wake's lag). Above 0.8R the lag is as large as the curve's rise, so
-  // those bands are reported, not checked.
+  // and the descending wake's departure from the hover curve). Above 0.8R that departure is
+  // as large as the curve's rise, so those bands are reported, not checked.
   CHECK(low_gain > 1.04);
   CHECK(std::abs(low_gain / low_curve - 1.0) < 0.06);
 }

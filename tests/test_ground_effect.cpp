@@ -19,7 +19,7 @@ const dustwake::RunResult& sweep_run() {
         std::string(DUSTWAKE_SOURCE_DIR) + "/examples/ground_effect_sweep.toml",
         {"run.duration_s=1.42",  // 10 rotor turns at 424 rpm
          "wake.velocity=\"direct\"",  // the reference sum (the ratios sit inside the scatter)
-         "wake.turns=8", "ground_effect.revolutions=16", "output.grid_points=31"});
+         "wake.turns=8", "ground_effect.revolutions=32", "output.grid_points=31"});
     return dustwake::run_case(c);
   }();
   return result;
@@ -38,14 +38,15 @@ static void check_ground_effect(const dustwake::GroundEffectResult& ge) {
                      << 100 * p.relative_difference_constant_power << "%");
     CHECK(p.power_trim_converged);  // the momentum step to P_OGE is small
     CHECK(std::abs(p.relative_difference_constant_power) < 0.10);
+    if (p.z_over_R <= 1.0) CHECK(p.thrust_ratio_constant_power > 1.0);  // gain >= 6.7%
     // KNOWN MISS (issue 2, reported in its closing note): a ratio above 1 that falls with
-    // height. The revolution-mean thrust of this free wake in ground effect scatters by
-    // 3-4% (the ground vortices wander and bunch), more than the gain itself at z/R >= 1
-    // (6.7% down to 1.6%), so the order of the upper heights is not resolved. Reported, not
-    // asserted, until the scatter is brought below the effect. Longer windows do not resolve
-    // it: with 64 revolutions per height (means over the last 32) the ratios are 1.074,
-    // 1.002, 0.975 and 0.979 at z/R = 0.75, 1, 1.5 and 2, and two 32-revolution means of one
-    // hover out of ground effect, at collectives that differ only in rounding, differ by 2.2%.
+    // height. The revolution-mean thrust of the free wake in ground effect scatters by 2-3%
+    // from one 32-revolution mean to another, more than the gain above z/R = 1 (2.9% at 1.5,
+    // 1.6% at 2). With the far wake the ratios sit at Cheeseman & Bennett: 1.139, 1.056,
+    // 1.022 and 1.025 at z/R = 0.75, 1, 1.5 and 2 in this test's 32 revolutions (within
+    // 1.3%); before it (the wake ended open, which raised the thrust out of ground effect)
+    // 1.074, 1.002, 0.975 and 0.979 with 64. So z/R = 1.5 against 2 is not resolved;
+    // reported, not asserted.
     WARN(p.thrust_ratio_constant_power > 1.0);
     WARN(p.thrust_ratio_constant_power < previous);
     previous = p.thrust_ratio_constant_power;

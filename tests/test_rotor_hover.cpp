@@ -13,16 +13,37 @@ namespace {
 
 constexpr double kWeight = 2300.0 * 9.81;  // N (SPEC 8.1)
 
-// The default case, out of ground effect, with a 6-turn wake: long enough for hover loads
-// (3 turns give an induced power factor of 0.92, below momentum theory's 1: a wake that
-// short misses inflow) and short enough to settle. Measured at a held collective: after the
-// start-up that the trim skips (2 wake.turns revolutions), revolution means scatter by 1.5%
-// with 6 turns; 10 turns stay aperiodic (revolution means 20.3 to 23.1 kN over
-// revolutions 16 to 32), as free-vortex hover wakes are known to be (Bhagwat & Leishman
+// The default case, out of ground effect, with a 6-turn free wake and the default far wake
+// beyond it (wake.far_wake_turns). Measured at a held collective: after the start-up that the
+// trim skips (2 wake.turns revolutions), revolution means scatter by 1.5% with 6 turns; the
+// free wake stays aperiodic, as free-vortex hover wakes are known to be (Bhagwat & Leishman
 // 2000, J. AHS 45(3)).
-dustwake::Case hover_case() {
+dustwake::Case hover_case(int turns = 6) {
   return dustwake::parse_case(dustwake::default_case_text(),
-                              {"ground.images=false", "wake.turns=6"}, "hover test");
+                              {"ground.images=false", "wake.turns=" + std::to_string(turns)},
+                              "hover test");
+}
+
+// Mean loads of rotor 0 over eight revolutions at a held collective (deg), after the
+// start-up that the trim also skips (2 wake.turns revolutions).
+dustwake::RotorResult held_hover(dustwake::Case c, double collective) {
+  c.rotors[0].trim_thrust_N.reset();
+  c.rotors[0].collective_deg = collective;
+  dustwake::Simulation sim(c);
+  const long per_rev = std::lround(sim.revolution_period() / sim.dt());
+  const int first = 2 * int(std::ceil(c.wake.turns)) + 1, last = first + 7;
+  dustwake::RotorResult mean;
+  for (int rev = 1; rev <= last; ++rev) {
+    for (long k = 0; k < per_rev; ++k) sim.step();
+    if (rev < first) continue;
+    const dustwake::RotorResult m = sim.revolution_mean().at(0);
+    const double w = 1.0 / (last - first + 1);
+    mean.thrust_N += w * m.thrust_N;
+    mean.power_W += w * m.power_W;
+    mean.CT += w * m.CT;
+    mean.induced_power_factor += w * m.induced_power_factor;
+  }
+  return mean;
 }
 
 }  // namespace
@@ -31,25 +52,8 @@ TEST_CASE("Bo105 hover OGE: trim to the weight, against BEMT, induced power fact
   const dustwake::Case base = hover_case();
   const double collective = dustwake::trim_collectives_out_of_ground_effect(base, 16.0).at(0);
 
-  // Hold the trimmed collective in a fresh run and average eight revolutions after the
-  // start-up that the trim also skips (2 wake.turns = 12 revolutions).
-  dustwake::Case held = base;
-  held.rotors[0].trim_thrust_N.reset();
-  held.rotors[0].collective_deg = collective;
-  dustwake::Simulation sim(held);
-  const long per_rev = std::lround(sim.revolution_period() / sim.dt());
-  dustwake::RotorResult fw;
-  constexpr int kFirst = 13, kLast = 20;
-  for (int rev = 1; rev <= kLast; ++rev) {
-    for (long k = 0; k < per_rev; ++k) sim.step();
-    if (rev < kFirst) continue;
-    const dustwake::RotorResult m = sim.revolution_mean().at(0);
-    const double w = 1.0 / (kLast - kFirst + 1);
-    fw.thrust_N += w * m.thrust_N;
-    fw.power_W += w * m.power_W;
-    fw.CT += w * m.CT;
-    fw.induced_power_factor += w * m.induced_power_factor;
-  }
+  // Hold the trimmed collective in a fresh run.
+  const dustwake::RotorResult fw = held_hover(base, collective);
   const auto bemt = dustwake::reference::bemt_hover(base.rotors[0], base.air, collective);
   MESSAGE("trimmed collective " << collective << " deg; free wake T = " << fw.thrust_N
                                 << " N, P = " << fw.power_W << " W, CT = " << fw.CT
@@ -62,4 +66,20 @@ TEST_CASE("Bo105 hover OGE: trim to the weight, against BEMT, induced power fact
   CHECK(fw.induced_power_factor >= 1.0);
   CHECK(fw.induced_power_factor <= 1.3);
   CHECK(std::abs(fw.thrust_N - kWeight) < 0.01 * kWeight);
+}
+
+TEST_CASE("Bo105 hover OGE: with the far wake, the loads do not depend on the free wake's length") {
+  // At the paper's collective (SPEC 8.1), 3 and 6 free turns. A free wake cut at its last
+  // marker bunches there and its inflow grows with every turn kept: without the far wake the
+  // thrust fell by 5% and kappa rose by 9% from 3 to 6 turns (24338 N, 0.94 against 23186 N,
+  // 1.03 at 7.77 deg; 20977 N, 1.21 with 16 turns). Momentum theory's far wake does not end.
+  constexpr double kPaperCollective = 8.08;  // deg
+  const dustwake::RotorResult short_wake = held_hover(hover_case(3), kPaperCollective);
+  const dustwake::RotorResult long_wake = held_hover(hover_case(6), kPaperCollective);
+  MESSAGE("3 turns: T = " << short_wake.thrust_N << " N, kappa = "
+                          << short_wake.induced_power_factor << "; 6 turns: T = "
+                          << long_wake.thrust_N << " N, kappa = " << long_wake.induced_power_factor);
+  CHECK(short_wake.thrust_N == doctest::Approx(long_wake.thrust_N).epsilon(0.03));
+  CHECK(short_wake.induced_power_factor ==
+        doctest::Approx(long_wake.induced_power_factor).epsilon(0.05));
 }

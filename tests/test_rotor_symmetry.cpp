@@ -63,12 +63,17 @@ TEST_CASE("two rotors side by side: each sees the other, symmetric pair has equa
   right.azimuth0_deg = 180.0;
   pair.rotors.push_back(right);
   dustwake::Simulation sim(pair);
-  for (int k = 0; k < 30; ++k) sim.step();
+  // 20 emission steps (1.1 revolutions). The two rotors' velocities are sums over the same
+  // segments in mirrored order, so they differ by rounding; ARKODE's step-size control turns
+  // that into a difference of the order of wake.rtol once one of its decisions flips.
+  // Measured: 2e-14 relative up to step 20, then 3e-7 at step 25 (with the far wake) or
+  // 2e-7 at step 40 (without it), 1e-5 later.
+  for (int k = 0; k < 20; ++k) sim.step();
   const auto loads = sim.rotor_results();
   MESSAGE("left T = " << loads[0].thrust_N << " N, right T = " << loads[1].thrust_N << " N");
-  CHECK(loads[1].thrust_N == doctest::Approx(loads[0].thrust_N).epsilon(1e-6));
+  CHECK(loads[1].thrust_N == doctest::Approx(loads[0].thrust_N).epsilon(1e-12));
   dustwake::Simulation alone(small_rotor("ccw"));
-  for (int k = 0; k < 30; ++k) alone.step();
+  for (int k = 0; k < 20; ++k) alone.step();
   CHECK(std::abs(loads[0].thrust_N - alone.rotor_results()[0].thrust_N) > 1e-3);  // interacts
 }
 

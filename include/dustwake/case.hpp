@@ -93,6 +93,12 @@ struct WakeSettings {
   /// wake.near_wake_deg: age, deg of rotation, up to which the tip_root model keeps the full
   /// trailed sheet before rolling it up into the tip and root vortices, [0, 360].
   double near_wake_deg = 30.0;
+  /// wake.far_wake_turns: rotor turns of prescribed far wake that continue each filament
+  /// beyond the free wake's truncation age, [0, 200]; 0 leaves the wake open there. Each
+  /// filament's last free turn is repeated, lowered each turn by the pitch of a vortex
+  /// cylinder (it descends at v_h) and carried by the wind, down to one rotor radius above
+  /// the ground (src/wake/far_wake.hpp).
+  double far_wake_turns = 20.0;
   double core_radius_chords = 0.1;   ///< wake.core_radius_chords: r_0 / chord, (0, 5]
   double squire_delta = 100.0;       ///< wake.squire_delta: turbulent-viscosity factor, [1, 1e4]
   double rtol = 1e-3;                ///< wake.rtol: ARKODE relative tolerance, [1e-10, 1e-1]

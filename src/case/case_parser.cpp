@@ -402,6 +402,7 @@ WakeSettings read_wake(const Reporter& rep, const toml::table* table) {
       "trailed", w.trailed,
       {{"tip_root", TrailedModel::tip_root}, {"full_sheet", TrailedModel::full_sheet}});
   w.near_wake_deg = s.number("near_wake_deg", w.near_wake_deg, closed(0, 360));
+  w.far_wake_turns = s.number("far_wake_turns", w.far_wake_turns, closed(0, 200));
   w.core_radius_chords = s.number("core_radius_chords", w.core_radius_chords, left_open(0, 5));
   w.squire_delta = s.number("squire_delta", w.squire_delta, closed(1, 1e4));
   w.rtol = s.number("rtol", w.rtol, closed(1e-10, 1e-1));

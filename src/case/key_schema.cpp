@@ -84,7 +84,7 @@ const std::vector<std::string>& case_table_keys(CaseTable table) {
   static const std::vector<std::string> wake{"azimuth_step_deg",   "turns",        "trailed",
                                              "core_radius_chords", "squire_delta", "rtol",
                                              "atol_m", "max_substeps", "start", "near_wake_deg",
-                                             "velocity", "tree_theta"};
+                                             "velocity", "tree_theta", "far_wake_turns"};
   static const std::vector<std::string> ground{"images", "bl_thickness_m"};
   static const std::vector<std::string> output{"average_turns", "grid_extent_over_R",
                                                "grid_points", "wake_snapshot",

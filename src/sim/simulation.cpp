@@ -66,7 +66,8 @@ struct Simulation::Impl {
     for (const RotorSpec& spec : c.rotors) {
       geometry.push_back(std::make_unique<rotor::RotorGeometry>(spec));
       const rotor::RotorGeometry& g = *geometry.back();
-      wakes.push_back(std::make_unique<wake::RotorWake>(g, c.wake, c.air.kinematic_viscosity()));
+      wakes.push_back(
+          std::make_unique<wake::RotorWake>(g, c.wake, c.air.kinematic_viscosity(), wind));
       sim::TrimController tc;
       double theta = 0.0;
       if (spec.collective_deg) {

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "dustwake/state.hpp"
+#include "wake/far_wake.hpp"
 #include "wake/vortex_core.hpp"
 
 namespace dustwake::wake {
@@ -51,11 +53,12 @@ BladeRelease release_from_sections(const rotor::RotorGeometry& g,
 }
 
 RotorWake::RotorWake(const rotor::RotorGeometry& geometry, const WakeSettings& settings,
-                     double nu)
+                     double nu, const Vec3& wind)
     : g_(geometry),
       settings_(settings),
       nu_(nu),
       chord_r0_(settings.core_radius_chords * geometry.spec().chord_m),
+      wind_(wind),
       rolls_up_(settings.trailed == TrailedModel::tip_root),
       rows_(static_cast<std::size_t>(geometry.blades())) {}
 
@@ -244,6 +247,50 @@ void RotorWake::append_segments(const double* y, double tau, field::VortexSegmen
         const double r0 = row.sheet() == older.sheet() ? row.r0[j] : older.r0[into];
         add(out, pos[k][j], pos[k + 1][into], trailed(row.gamma, j), core(r0, birth, tau), images);
       }
+    }
+    append_far_wake(rows, pos, tau, out, images);
+  }
+}
+
+void RotorWake::append_far_wake(const std::deque<Row>& rows,
+                                const std::vector<std::vector<Vec3>>& pos, double tau,
+                                field::VortexSegments& out, bool images) const {
+  if (!(settings_.far_wake_turns > 0.0) || rows.size() < 3) return;
+  const std::size_t oldest = rows.size() - 1;
+  const double row_dt = rows[oldest - 1].birth - rows[oldest].birth;
+  const double omega = std::abs(g_.omega());
+  if (!(row_dt > 0.0)) return;
+  const long per_turn = std::lround(2.0 * kPi / (omega * row_dt));
+  if (per_turn < 2 || std::size_t(per_turn) > oldest) return;  // less than a turn of free wake
+  const Row& last = rows[oldest];
+  for (std::size_t k = oldest - std::size_t(per_turn); k < oldest; ++k)
+    if (rows[k].sheet() != last.sheet() || rows[k].nodes.size() != last.nodes.size()) return;
+  // Far-wake segments span about 30 deg: they are a turn or more from the blades and the
+  // free markers whose velocity they give, where a coarser helix induces the same.
+  const int stride = std::max(1, int(std::floor(30.0 / (omega * row_dt * 180.0 / kPi) + 1e-9)));
+  double tip_gamma = 0.0;  // the peak ring circulation: the tip vortex's strength
+  for (double gamma : last.gamma) tip_gamma = std::max(tip_gamma, std::abs(gamma));
+  // Per turn the far wake descends by its pitch along the shaft and drifts with the wind.
+  const double period = 2.0 * kPi / omega;
+  const Vec3 drift =
+      -far_wake_pitch(g_.blades(), tip_gamma, period) * g_.shaft_axis(tau) + period * wind_;
+  // Above the ground the far wake stays one rotor radius clear of it (wake/far_wake.hpp).
+  const double floor_z =
+      images ? g_.spec().radius_m : -std::numeric_limits<double>::infinity();
+  std::vector<Vec3> last_turn(std::size_t(per_turn) + 1);
+  for (std::size_t j = 0; j < last.nodes.size(); ++j) {
+    const double gamma = trailed(last.gamma, j);
+    if (std::abs(gamma) < 1e-9) continue;
+    for (long r = 0; r <= per_turn; ++r) last_turn[std::size_t(r)] = pos[oldest - per_turn + r][j];
+    const FarWakePath path =
+        far_wake_path(last_turn, drift, settings_.far_wake_turns, stride, floor_z);
+    Vec3 from = pos[oldest][j];
+    double from_rows = 0.0;
+    for (std::size_t q = 0; q < path.points.size(); ++q) {
+      const double birth = last.birth - 0.5 * (from_rows + path.rows[q]) * row_dt;
+      add(out, from, path.points[q], gamma, core(last.r0[j], birth, tau), images);
+      from = path.points[q];
+      from_rows = path.rows[q];
     }
   }
 }

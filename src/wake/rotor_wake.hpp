@@ -7,7 +7,8 @@
 //   bound vortex (row 0)        G[0][j]
 //   shed segment at row k >= 1  G[k][j] - G[k-1][j]     (change of bound circulation)
 //   trailed segment, line j     G[k][j-1] - G[k][j]      (spanwise change; zero outside)
-// The oldest row has no closing segment: the wake ends open at its truncation age.
+// The oldest row has no closing segment: the wake ends open at its truncation age, or goes on
+// as the prescribed far wake of wake.far_wake_turns (wake/far_wake.hpp).
 //
 // Rows are "sheet" rows (a filament from every lifting-line node) or "rolled" rows (a root
 // and a tip filament). wake.trailed = full_sheet keeps every row a sheet row. tip_root keeps
@@ -60,7 +61,10 @@ struct WakeFilament {
 
 class RotorWake {
  public:
-  RotorWake(const rotor::RotorGeometry& geometry, const WakeSettings& settings, double nu);
+  /// nu: kinematic viscosity, m^2/s (core growth); wind: uniform wind, m/s, which carries the
+  /// far wake as it carries the free markers.
+  RotorWake(const rotor::RotorGeometry& geometry, const WakeSettings& settings, double nu,
+            const Vec3& wind = Vec3::Zero());
 
   /// Sets what each blade sheds now (ring 0, between the blade and the newest free row).
   void set_release(std::vector<BladeRelease> per_blade);
@@ -129,6 +133,9 @@ class RotorWake {
   static int continues_into(const Row& row, std::size_t node, const Row& older);
   // Circulation that ring `row` puts on strip `strip` of the next older row `older`.
   static double ring_on(const Row& row, std::size_t strip, const Row& older);
+  // The far wake of one blade's filaments beyond its oldest row (positions pos, as rows).
+  void append_far_wake(const std::deque<Row>& rows, const std::vector<std::vector<Vec3>>& pos,
+                       double tau, field::VortexSegments& out, bool images) const;
   double core(double r0, double birth, double tau) const;
   void add(field::VortexSegments& out, const Vec3& a, const Vec3& b, double gamma, double rc,
            bool images) const;
@@ -136,6 +143,7 @@ class RotorWake {
   const rotor::RotorGeometry& g_;
   WakeSettings settings_;
   double nu_, chord_r0_;
+  Vec3 wind_;
   bool rolls_up_;
   std::vector<BladeRelease> release_;
   std::vector<std::deque<Row>> rows_;  // per blade; front = newest (row 1)
