@@ -46,7 +46,8 @@ TEST_CASE("far wake: a helix continued from its last turn is the same helix") {
   const double a = 0.78 * 4.912, h = 1.56, oldest = 5.0 * n;  // the oldest marker's age, steps
   for (int stride : {1, 2, 5}) {
     std::vector<Vec3> last_turn;
-    for (int r = 0; r <= n; ++r) last_turn.push_back(helix(1, blades, oldest - n + r, a, h, n, 0.0));
+    for (int r = 0; r <= n; ++r)
+      last_turn.push_back(helix(1, blades, oldest - n + r, a, h, n, 0.0));
     const auto path = dustwake::wake::far_wake_path(last_turn, Vec3(0.0, 0.0, -h), 3.5, stride,
                                                     -kInf);
     REQUIRE(!path.points.empty());

@@ -78,7 +78,8 @@ TEST_CASE("Bo105 hover OGE: with the far wake, the loads do not depend on the fr
   const dustwake::RotorResult long_wake = held_hover(hover_case(6), kPaperCollective);
   MESSAGE("3 turns: T = " << short_wake.thrust_N << " N, kappa = "
                           << short_wake.induced_power_factor << "; 6 turns: T = "
-                          << long_wake.thrust_N << " N, kappa = " << long_wake.induced_power_factor);
+                          << long_wake.thrust_N << " N, kappa = "
+                          << long_wake.induced_power_factor);
   CHECK(short_wake.thrust_N == doctest::Approx(long_wake.thrust_N).epsilon(0.03));
   CHECK(short_wake.induced_power_factor ==
         doctest::Approx(long_wake.induced_power_factor).epsilon(0.05));

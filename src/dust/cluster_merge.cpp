@@ -2,8 +2,8 @@
 //
 // One sweep: key every eligible cluster by (size class, state, spatial cell, velocity cell),
 // sort the keys (then id, for a strict order), and merge each run of equal keys and equal
-// diameter and density bits of >= 3 members into two clusters. O(n log n) in the eligible count; the key
-// array and the keep mask are the only allocations, one each per call.
+// diameter and density bits of >= 3 members into two clusters. O(n log n) in the eligible
+// count; the key array and the keep mask are the only allocations, one each per call.
 #include "dust/cluster_merge.hpp"
 
 #include <algorithm>

@@ -21,7 +21,6 @@ FarWakePath far_wake_path(const std::vector<Vec3>& last_turn, const Vec3& drift,
   const long n = long(last_turn.size()) - 1;  // emission steps per turn
   if (n < 1 || !(turns > 0.0) || stride < 1 || !(drift.norm() > 0.0)) return path;
   if (!(last_turn.back().z() > floor_z)) return path;  // the free wake has come down to it
-  const Vec3& d = drift;
   const long total = std::lround(turns * double(n));
   Vec3 previous = last_turn.back();
   long previous_m = 0;
@@ -30,7 +29,7 @@ FarWakePath far_wake_path(const std::vector<Vec3>& last_turn, const Vec3& drift,
     // m emission steps beyond the oldest marker: the marker of the last turn at the same
     // phase, r = m mod n steps past its front, one turn older for each turn completed.
     const long completed = m / n, phase = m % n;
-    Vec3 p = last_turn[std::size_t(phase)] + double(completed + 1) * d;
+    Vec3 p = last_turn[std::size_t(phase)] + double(completed + 1) * drift;
     if (p.z() <= floor_z) {  // comes down to the floor: end there
       const double s = (previous.z() - floor_z) / (previous.z() - p.z());
       p = previous + s * (p - previous);
