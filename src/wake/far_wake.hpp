@@ -15,7 +15,13 @@
 // last free turns convect as if the wake went on. The pitch is prescribed, not taken from the
 // free wake's last turn: a free wake cut short has bunched there (the Bo105 hover's tip vortex
 // descended 0.6 m in its sixth turn of sixteen against 2.2 m in its second), and repeating
-// that turn would keep the bunching.
+// that turn would keep the bunching. Where the last turn's own descent falls short of the
+// pitch, each far turn thus begins with a short connector at the oldest marker's azimuth.
+// Two continuous forms were tried and not kept, because they made the free wake scatter more
+// (revolution thrust of the Bo105 OGE hover): the last turn's shape about a steady descent
+// (4.9% against 2.7% with the trim running, 8 turns) and an ideal helix of the last turn's
+// mean radius (3.2% against 2.4% at a held 8 deg, 6 turns, 64 revolutions), with mean loads
+// within 0.5% of this form's.
 //
 // Above a ground plane the far wake stops one rotor radius above it, open, and is not built
 // for a filament whose free wake has come down that far. Near the ground the slipstream turns
