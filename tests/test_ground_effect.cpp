@@ -46,7 +46,12 @@ static void check_ground_effect(const dustwake::GroundEffectResult& ge) {
     // 1.022 and 1.025 at z/R = 0.75, 1, 1.5 and 2 in this test's 32 revolutions (within
     // 1.3%); before it (the wake ended open, which raised the thrust out of ground effect)
     // 1.074, 1.002, 0.975 and 0.979 with 64. So z/R = 1.5 against 2 is not resolved;
-    // reported, not asserted.
+    // reported, not asserted. Six realisations of this configuration (the rpm rounded
+    // x (1 + k 1e-9), or the OGE trim 0.1 deg apart) gave means 1.101, 1.053, 1.010 and 1.021
+    // (Cheeseman & Bennett within 2.2%) with standard deviations 0.046, 0.016, 0.021 and
+    // 0.012; the groundwash peak went 29.5-36.8 m/s at r/R 1.0-2.8. This test's realisation
+    // passes; three of the other five fail a CHECK (the ratio at z/R = 0.75, or the peak's
+    // speed or place), so a change to the carrier code can fail it by realisation alone.
     WARN(p.thrust_ratio_constant_power > 1.0);
     WARN(p.thrust_ratio_constant_power < previous);
     previous = p.thrust_ratio_constant_power;
