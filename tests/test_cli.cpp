@@ -179,13 +179,15 @@ TEST_CASE("run_case: a one-height ground-effect sweep") {
   CHECK(p.thrust_ratio_constant_collective > 0.5);
   CHECK(p.thrust_ratio_constant_collective < 2.0);
   CHECK(std::isfinite(p.thrust_ratio_constant_power));
+  CHECK(std::isnan(p.thrust_ratio_constant_power_standard_error));  // one revolution only
 
   ScratchDir dir;
   io::write_run(dir.path, c, r);
   const std::string summary = read_all(dir.path / "summary.json");
   for (const char* key : {"\"ground_effect\"", "\"thrust_ratio_constant_power\"",
                           "\"thrust_ratio_constant_collective\"", "\"cheeseman_bennett\"",
-                          "\"relative_difference_constant_power\""})
+                          "\"relative_difference_constant_power\"",
+                          "\"thrust_ratio_constant_power_standard_error\""})
     CHECK_MESSAGE(summary.find(key) != std::string::npos, "summary.json lacks " << key);
 }
 

@@ -29,32 +29,37 @@ const dustwake::RunResult& sweep_run() {
 
 static void check_ground_effect(const dustwake::GroundEffectResult& ge) {
   REQUIRE(ge.points.size() == 4);
-  double previous = 1e9, worst = 0.0;
+  double previous = 1e9, previous_se = 0.0, worst = 0.0;
   for (const auto& p : ge.points) {
+    const double se = p.thrust_ratio_constant_power_standard_error;
     MESSAGE("z/R = " << p.z_over_R << ": T/T_OGE constant power " << p.thrust_ratio_constant_power
-                     << " (interpolated: " << p.power_trim_converged << "), constant collective "
-                     << p.thrust_ratio_constant_collective << ", Cheeseman-Bennett "
-                     << p.cheeseman_bennett << ", difference "
+                     << " +- " << se << " (interpolated: " << p.power_trim_converged
+                     << "), constant collective " << p.thrust_ratio_constant_collective
+                     << ", Cheeseman-Bennett " << p.cheeseman_bennett << ", difference "
                      << 100 * p.relative_difference_constant_power << "%");
     CHECK(p.power_trim_converged);  // the momentum step to P_OGE is small
     CHECK(std::abs(p.relative_difference_constant_power) < 0.10);
     if (p.z_over_R <= 1.0) CHECK(p.thrust_ratio_constant_power > 1.0);  // gain >= 6.7%
-    // KNOWN MISS (issue 2, reported in its closing note): a ratio above 1 that falls with
-    // height. The revolution-mean thrust of the free wake in ground effect scatters by 2-3%
-    // from one 32-revolution mean to another, more than the gain above z/R = 1 (2.9% at 1.5,
-    // 1.6% at 2). With the far wake the ratios sit at Cheeseman & Bennett: 1.139, 1.056,
-    // 1.022 and 1.025 at z/R = 0.75, 1, 1.5 and 2 in this test's 32 revolutions (within
-    // 1.3%); before it (the wake ended open, which raised the thrust out of ground effect)
-    // 1.074, 1.002, 0.975 and 0.979 with 64. So z/R = 1.5 against 2 is not resolved;
-    // reported, not asserted. Six realisations of this configuration (the rpm rounded
-    // x (1 + k 1e-9), or the OGE trim 0.1 deg apart) gave means 1.101, 1.053, 1.010 and 1.021
-    // (Cheeseman & Bennett within 2.2%) with standard deviations 0.046, 0.016, 0.021 and
-    // 0.012; the groundwash peak went 29.5-36.8 m/s at r/R 1.0-2.8. This test's realisation
-    // passes; three of the other five fail a CHECK (the ratio at z/R = 0.75, or the peak's
-    // speed or place), so a change to the carrier code can fail it by realisation alone.
-    WARN(p.thrust_ratio_constant_power > 1.0);
+    // Above 1 and falling with height, as far as one sweep resolves it. The free wake is
+    // aperiodic, so a sweep's ratio is one sample: six realisations of this configuration
+    // (the rpm rounded x (1 + k 1e-9), or the OGE trim 0.1 deg apart) gave means 1.101,
+    // 1.053, 1.010 and 1.021 at z/R = 0.75, 1, 1.5 and 2 (Cheeseman & Bennett within 2.2%)
+    // with standard deviations 0.046, 0.016, 0.021 and 0.012, while Cheeseman & Bennett
+    // rise by 1.3% from z/R = 2 to 1.5. So a ratio may fall below 1, or rise with height,
+    // only within two of its standard errors (batch means of its runs' revolutions); the
+    // standard errors of two heights share the OGE reference's part, which cancels in their
+    // difference, so adding them in quadrature is conservative. This test's realisation
+    // gave 1.139, 1.056, 1.022 and 1.025; three of the other five realisations fail a CHECK
+    // here (the ratio at z/R = 0.75, or the groundwash peak's speed or place), so a change to
+    // the carrier code can fail this test by realisation alone (issue 2's notes).
+    REQUIRE(std::isfinite(se));
+    CHECK(se > 0.0);
+    CHECK(p.thrust_ratio_constant_power > 1.0 - 2.0 * se);
+    CHECK(p.thrust_ratio_constant_power < previous + 2.0 * std::hypot(se, previous_se));
+    WARN(p.thrust_ratio_constant_power > 1.0);  // the strict statements, reported
     WARN(p.thrust_ratio_constant_power < previous);
     previous = p.thrust_ratio_constant_power;
+    previous_se = se;
     worst = std::max(worst, std::abs(p.relative_difference_constant_power));
   }
   MESSAGE("largest difference from Cheeseman-Bennett: " << 100 * worst << "% (goal 5%)");

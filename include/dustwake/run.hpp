@@ -92,6 +92,11 @@ struct GroundEffectPoint {
   double thrust_constant_collective_N = 0.0;
   double thrust_ratio_constant_power = 0.0;       ///< T_cp / T_oge
   double thrust_ratio_constant_collective = 0.0;  ///< T_cc / T_oge
+  /// Standard error of thrust_ratio_constant_power from the scatter of the revolution means
+  /// of its two runs (this height's and the OGE reference's), by batch means of four batches
+  /// of the averaged revolutions; NaN with fewer than 8 of them (ground_effect.revolutions
+  /// under 16). The free wake is aperiodic, so one sweep's ratio is one sample of it.
+  double thrust_ratio_constant_power_standard_error = 0.0;
   double cheeseman_bennett = 0.0;                 ///< 1 / (1 - (R / 4z)^2), paper Eq. 1
   double relative_difference_constant_power = 0.0;  ///< (ratio_cp - CB) / CB
   /// Whether P_OGE is within 20% of the constant-collective induced power, the range over

@@ -74,13 +74,14 @@ void print_run_report(std::ostream& os, const Case& c, const RunResult& r,
     const GroundEffectResult& ge = *r.ground_effect;
     os << fmt("ground effect, T/T_OGE (T_OGE = %.1f N, P_OGE induced = %.2f kW):\n",
               ge.oge_thrust_N, ge.oge_induced_power_W / 1e3);
-    os << fmt("  %6s %12s %17s %18s %9s\n", "z/R", "const power", "const collective",
-              "Cheeseman-Bennett", "diff %");
+    os << fmt("  %6s %12s %8s %17s %18s %9s\n", "z/R", "const power", "+- se",
+              "const collective", "Cheeseman-Bennett", "diff %");
     bool unconverged = false;
     for (const GroundEffectPoint& p : ge.points) {
       unconverged = unconverged || !p.power_trim_converged;
-      os << fmt("  %6.3g %11.4f%c %17.4f %18.4f %9.2f\n", p.z_over_R,
+      os << fmt("  %6.3g %11.4f%c %8.4f %17.4f %18.4f %9.2f\n", p.z_over_R,
                 p.thrust_ratio_constant_power, p.power_trim_converged ? ' ' : '*',
+                p.thrust_ratio_constant_power_standard_error,
                 p.thrust_ratio_constant_collective, p.cheeseman_bennett,
                 100.0 * p.relative_difference_constant_power);
     }

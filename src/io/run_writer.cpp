@@ -55,6 +55,7 @@ JsonValue ground_effect_json(const GroundEffectResult& ge) {
     JsonValue& j = a.push_back(JsonValue::object());
     j["z_over_R"] = p.z_over_R;
     j["thrust_ratio_constant_power"] = p.thrust_ratio_constant_power;
+    j["thrust_ratio_constant_power_standard_error"] = p.thrust_ratio_constant_power_standard_error;
     j["thrust_ratio_constant_collective"] = p.thrust_ratio_constant_collective;
     j["cheeseman_bennett"] = p.cheeseman_bennett;
     j["relative_difference_constant_power"] = p.relative_difference_constant_power;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "dustwake/dust_cloud.hpp"
+#include "sim/batch_means.hpp"
 #include "sim/dust_air.hpp"
 #include "sim/dust_recorder.hpp"
 #include "sim/peak_memory.hpp"
@@ -258,6 +259,7 @@ bool has_full_revolution(const Simulation& sim) {
 
 struct TurnsResult {
   RotorResult mean;  // rotor 0, mean of the revolution means of the run's second half
+  std::vector<RotorResult> revolutions;  // those revolution means, in order
 };
 
 // `revolutions` turns of case `c`; nullopt when stopped first.
@@ -274,7 +276,7 @@ std::optional<TurnsResult> run_turns(const Case& c, double revolutions, Tracker&
     if (sim.steps() % per_rev == 0) means.push_back(sim.revolution_mean().front());
   }
   tracker.end_phase(end);
-  if (means.empty()) return TurnsResult{sim.rotor_results().front()};
+  if (means.empty()) return TurnsResult{sim.rotor_results().front(), {}};
   const std::size_t first = means.size() / 2;
   RotorResult m;
   const double count = double(means.size() - first);
@@ -284,7 +286,18 @@ std::optional<TurnsResult> run_turns(const Case& c, double revolutions, Tracker&
     m.induced_power_W += means[i].induced_power_W / count;
     m.collective_deg += means[i].collective_deg / count;
   }
-  return TurnsResult{m};
+  return TurnsResult{m, std::vector<RotorResult>(means.begin() + long(first), means.end())};
+}
+
+// Relative standard error of T P_i^(-2/3) (`power_exponent` = -2/3; 0 for T alone) over a
+// run's averaged revolutions, by batch means of its linearised fluctuation
+// T_k / T - (2/3) P_k / P (the delta method: the ratio of the means moves by that much).
+double relative_standard_error(const TurnsResult& run, double power_exponent) {
+  std::vector<double> fluctuation;
+  for (const RotorResult& r : run.revolutions)
+    fluctuation.push_back(r.thrust_N / run.mean.thrust_N +
+                          power_exponent * r.induced_power_W / run.mean.induced_power_W);
+  return sim::batch_means_standard_error(fluctuation, 4);
 }
 
 // The [ground_effect] sweep on the held case; stops (keeping finished heights) when asked.
@@ -323,6 +336,10 @@ GroundEffectResult run_sweep(const Case& held, const GroundEffectSweep& sweep, T
     pt.thrust_constant_power_N = cc->mean.thrust_N * std::pow(power_ratio, 2.0 / 3.0);
     pt.thrust_ratio_constant_collective = cc->mean.thrust_N / out.oge_thrust_N;
     pt.thrust_ratio_constant_power = pt.thrust_constant_power_N / out.oge_thrust_N;
+    // The two runs are independent: their relative errors add in quadrature.
+    pt.thrust_ratio_constant_power_standard_error =
+        pt.thrust_ratio_constant_power * std::hypot(relative_standard_error(*cc, -2.0 / 3.0),
+                                                    relative_standard_error(*ref, -2.0 / 3.0));
     // The momentum relation is trusted for a power change of up to 20%.
     pt.power_trim_converged = std::isfinite(power_ratio) && std::abs(power_ratio - 1.0) < 0.2;
     pt.cheeseman_bennett = cheeseman_bennett_ratio(z);
