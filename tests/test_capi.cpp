@@ -625,7 +625,7 @@ TEST_CASE("capi: clusters export into caller arrays and the ledger balances") {
   }
   CHECK(bed == 50);
   CHECK(airborne == 1);
-  CHECK(diameter[50] == doctest::Approx(1e-3));
+  CHECK(diameter[50] == doctest::Approx(1e-3).scale(0.0));
   CHECK(z[50] == 0.3);
   CHECK(weight[50] == 1.0);
 
@@ -756,7 +756,7 @@ TEST_CASE("capi: event callbacks report each kind's count per step and may stop 
     REQUIRE(dw_sim_step(sim, 0.01) == DW_OK);
     REQUIRE(log.calls >= 1);
     CHECK(log.query_inside == DW_OK);
-    CHECK(log.time_inside == doctest::Approx(0.01));
+    CHECK(log.time_inside == doctest::Approx(0.01).scale(0.0));
     CHECK(log.step_inside == DW_ERR_STATE);
     CHECK(log.destroy_inside == DW_ERR_STATE);
     CHECK(contains(dw_last_error(sim), "dw_sim_destroy"));

@@ -93,7 +93,7 @@ TEST_CASE("run_case and write_run: a tiny complete run") {
   CHECK(std::isfinite(r.groundwash.under_hub_max_mps));  // the grid centre is under the hub
   REQUIRE(r.groundwash.profiles.size() == 6);
   CHECK(r.groundwash.profiles[0].z_over_R.size() == 60);
-  CHECK(r.groundwash.profiles[0].z_over_R.front() == doctest::Approx(0.01));
+  CHECK(r.groundwash.profiles[0].z_over_R.front() == doctest::Approx(0.01).scale(0.0));
   CHECK(r.groundwash.profiles[0].z_over_R.back() == doctest::Approx(1.5));
   CHECK_FALSE(r.wake.empty());
   CHECK_FALSE(r.ground_effect.has_value());

@@ -41,7 +41,7 @@ double speed_of(const DustCloud& cloud) {
 TEST_CASE("dust settling: Schiller-Naumann 100 um reaches the fixed point of v = g tau_SN(v)") {
   const double d = 100e-6;
   const double reference = terminal_speed_schiller_naumann(d);
-  CHECK(reference == doctest::Approx(0.577).epsilon(1e-3));  // the value quoted for 100 um
+  CHECK(reference == doctest::Approx(0.577).epsilon(1e-3).scale(0.0));  // the value quoted for 100 um
   auto cloud = make_cloud("[dust]\ndiameter_um = 100\n" + cluster_toml(0, 0, 100, 0, 0, 0, 100));
   const auto still = uniform_air(0, 0, 0);
   for (int n = 0; n < 500; ++n) cloud->step(0.01, still);  // 5 s, ~85 response times
@@ -56,7 +56,7 @@ TEST_CASE("dust settling: Schiller-Naumann 100 um reaches the fixed point of v =
 TEST_CASE("dust settling: Stokes drag reaches g rho_p d^2 / (18 mu) = 0.798 m/s") {
   const double d = 100e-6;
   const double reference = kG * kRhoP * d * d / (18.0 * kMu);
-  CHECK(reference == doctest::Approx(0.798).epsilon(1e-3));
+  CHECK(reference == doctest::Approx(0.798).epsilon(1e-3).scale(0.0));
   auto cloud = make_cloud("[dust]\ndiameter_um = 100\ndrag = \"stokes\"\n" +
                           cluster_toml(0, 0, 100, 0, 0, 0, 100));
   const auto still = uniform_air(0, 0, 0);
@@ -266,9 +266,9 @@ TEST_CASE("dust thresholds: u*t is smallest (0.237 m/s) at d = sqrt(beta / (rho_
   const double d_min = std::exp(0.5 * (lo + hi));
   const double spec_d = std::sqrt(3e-4 / (kRhoP * kG));
   MESSAGE("minimum u*t = " << shao_lu(d_min) << " m/s at " << d_min * 1e6 << " um; SPEC " << spec_d * 1e6 << " um");
-  CHECK(spec_d == doctest::Approx(107e-6).epsilon(0.005));
+  CHECK(spec_d == doctest::Approx(107e-6).epsilon(0.005).scale(0.0));
   CHECK(d_min == doctest::Approx(spec_d).epsilon(0.01));
-  CHECK(shao_lu(d_min) == doctest::Approx(0.237).epsilon(0.5e-3 / 0.237));
+  CHECK(shao_lu(d_min) == doctest::Approx(0.237).epsilon(0.5e-3 / 0.237).scale(0.0));
   // The code's threshold is minimal at the same diameter.
   const auto code = [](double d) {
     return dustwake::dust::threshold_friction_velocity(d, kRhoP, kRho, kG, 0.1109, 3e-4);
@@ -376,7 +376,7 @@ std::unique_ptr<DustCloud> clusters_at(double z, int n, bool turbulence) {
 
 TEST_CASE("dust turbulence: zeta T Vbar below delta with zeta truncated normal and none above delta or when off") {
   const double var_trunc = truncated_normal_variance();
-  CHECK(var_trunc == doctest::Approx(0.29112).epsilon(1e-4));
+  CHECK(var_trunc == doctest::Approx(0.29112).epsilon(1e-4).scale(0.0));
   const double d = 10e-6, kr = d / 30.0, U = 12.0, dt = 0.05, z = 0.1;
   const double tau = tau_stokes(d), settle = -kG * tau;  // e^(-dt/tau) = 0
   const double vbar = U * std::log(z / kr) / std::log(kDelta / kr);  // SPEC 2, scaled log law
@@ -402,7 +402,7 @@ TEST_CASE("dust turbulence: zeta T Vbar below delta with zeta truncated normal a
     CHECK(mx.variance == doctest::Approx(sx * sx * var_trunc).epsilon(0.04));
     CHECK(my.variance == doctest::Approx(sx * sx * var_trunc).epsilon(0.04));
     CHECK(mz.variance == doctest::Approx(sz * sz * var_trunc).epsilon(0.04));
-    CHECK(mz.variance / mx.variance == doctest::Approx(0.25).epsilon(0.06));
+    CHECK(mz.variance / mx.variance == doctest::Approx(0.25).epsilon(0.06).scale(0.0));
     CHECK(mx.max_abs_dev_from <= sx * (1 + 1e-12));
     CHECK(my.max_abs_dev_from <= sx * (1 + 1e-12));
     CHECK(mz.max_abs_dev_from <= sz * (1 + 1e-12) + 1e-15);

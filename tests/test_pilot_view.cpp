@@ -81,7 +81,7 @@ TEST_CASE("pilot view: a uniform box of clusters gives Beer-Lambert exp(-sigma L
       for (double z = lo[2] + h / 2; z < hi[2]; z += h)
         s.add(x, y, z, d, 2650.0, w, ClusterState::airborne, ClusterOrigin::entrained, 0.0, 0);
   const double sigma = w / (h * h * h) * q * kPi * d * d / 4.0;  // 1/m
-  CHECK(sigma == doctest::Approx(0.1005).epsilon(1e-3));
+  CHECK(sigma == doctest::Approx(0.1005).epsilon(1e-3).scale(0.0));
 
   const std::array<double, 3> eye{0.0, 0.5, 4.5};
   const PilotCamera cam = test_camera(eye, 60, 30);

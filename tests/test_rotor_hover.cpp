@@ -48,6 +48,12 @@ dustwake::RotorResult held_hover(dustwake::Case c, double collective) {
 
 }  // namespace
 
+// KNOWN FRAGILITY (issue 2's notes): six realisations of this test (the rpm rounded
+// x (1 + k 1e-9), k = 0..5) held 0.52, 0.72, 0.84, 1.71, 3.72 and 4.33% more thrust than the
+// weight at their trimmed collectives (7.97-8.14 deg), so C_T within 1% of 0.0051 holds in
+// three of them (k = 0, this test's realisation: +0.89%). That the held thrust always came
+// out above the target is a bias of the trim, not yet explained; its 3-revolution window
+// judges a wake whose revolution thrust scatters by 2.4%.
 TEST_CASE("Bo105 hover OGE: trim to the weight, against BEMT, induced power factor") {
   const dustwake::Case base = hover_case();
   const double collective = dustwake::trim_collectives_out_of_ground_effect(base, 16.0).at(0);
@@ -60,7 +66,7 @@ TEST_CASE("Bo105 hover OGE: trim to the weight, against BEMT, induced power fact
                                 << ", kappa = " << fw.induced_power_factor);
   MESSAGE("BEMT at that collective: T = " << bemt.thrust_N << " N, P = " << bemt.power_W << " W");
 
-  CHECK(fw.CT == doctest::Approx(0.0051).epsilon(0.01));
+  CHECK(fw.CT == doctest::Approx(0.0051).epsilon(0.01).scale(0.0));
   CHECK(fw.thrust_N == doctest::Approx(bemt.thrust_N).epsilon(0.10));
   CHECK(fw.power_W == doctest::Approx(bemt.power_W).epsilon(0.10));
   CHECK(fw.induced_power_factor >= 1.0);
