@@ -49,7 +49,7 @@ static void check_ground_effect(const dustwake::GroundEffectResult& ge) {
     // only within two of its standard errors (batch means of its runs' revolutions); the
     // standard errors of two heights share the OGE reference's part, which cancels in their
     // difference, so adding them in quadrature is conservative. This test's realisation
-    // gave 1.139, 1.056, 1.022 and 1.025; three of the other five realisations fail a CHECK
+    // gave 1.139, 1.056, 1.022 and 1.025; four of the other five realisations fail a CHECK
     // here (the ratio at z/R = 0.75, or the groundwash peak's speed or place), so a change to
     // the carrier code can fail this test by realisation alone (issue 2's notes).
     REQUIRE(std::isfinite(se));

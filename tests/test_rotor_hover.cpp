@@ -51,7 +51,8 @@ dustwake::RotorResult held_hover(dustwake::Case c, double collective) {
 // KNOWN FRAGILITY (issue 2's notes): six realisations of this test (the rpm rounded
 // x (1 + k 1e-9), k = 0..5) held 0.52, 0.72, 0.84, 1.71, 3.72 and 4.33% more thrust than the
 // weight at their trimmed collectives (7.97-8.14 deg), so C_T within 1% of 0.0051 holds in
-// three of them (k = 0, this test's realisation: +0.89%). That the held thrust always came
+// two or three of them (k = 2 sits at +1.00%; k = 0, this test's realisation: +0.89%), and
+// thrust within 1% of the weight in three. That the held thrust always came
 // out above the target is a bias of the trim, not yet explained; its 3-revolution window
 // judges a wake whose revolution thrust scatters by 2.4%.
 TEST_CASE("Bo105 hover OGE: trim to the weight, against BEMT, induced power factor") {
