@@ -289,14 +289,14 @@ std::optional<TurnsResult> run_turns(const Case& c, double revolutions, Tracker&
   return TurnsResult{m, std::vector<RotorResult>(means.begin() + long(first), means.end())};
 }
 
-// Relative standard error of T P_i^(-2/3) (`power_exponent` = -2/3; 0 for T alone) over a
-// run's averaged revolutions, by batch means of its linearised fluctuation
+// Relative standard error of T P_i^(-2/3), the run's part of the constant-power ratio, over
+// its averaged revolutions, by batch means of its linearised fluctuation
 // T_k / T - (2/3) P_k / P (the delta method: the ratio of the means moves by that much).
-double relative_standard_error(const TurnsResult& run, double power_exponent) {
+double relative_standard_error(const TurnsResult& run) {
   std::vector<double> fluctuation;
   for (const RotorResult& r : run.revolutions)
-    fluctuation.push_back(r.thrust_N / run.mean.thrust_N +
-                          power_exponent * r.induced_power_W / run.mean.induced_power_W);
+    fluctuation.push_back(r.thrust_N / run.mean.thrust_N -
+                          (2.0 / 3.0) * r.induced_power_W / run.mean.induced_power_W);
   return sim::batch_means_standard_error(fluctuation, 4);
 }
 
@@ -322,6 +322,7 @@ GroundEffectResult run_sweep(const Case& held, const GroundEffectSweep& sweep, T
   }
   out.oge_thrust_N = ref->mean.thrust_N;
   out.oge_induced_power_W = ref->mean.induced_power_W;
+  const double oge_relative_error = relative_standard_error(*ref);
   for (double z : sweep.z_over_R) {
     const Case h = at_height(held, z);
     std::ostringstream at;
@@ -338,8 +339,8 @@ GroundEffectResult run_sweep(const Case& held, const GroundEffectSweep& sweep, T
     pt.thrust_ratio_constant_power = pt.thrust_constant_power_N / out.oge_thrust_N;
     // The two runs are independent: their relative errors add in quadrature.
     pt.thrust_ratio_constant_power_standard_error =
-        pt.thrust_ratio_constant_power * std::hypot(relative_standard_error(*cc, -2.0 / 3.0),
-                                                    relative_standard_error(*ref, -2.0 / 3.0));
+        pt.thrust_ratio_constant_power *
+        std::hypot(relative_standard_error(*cc), oge_relative_error);
     // The momentum relation is trusted for a power change of up to 20%.
     pt.power_trim_converged = std::isfinite(power_ratio) && std::abs(power_ratio - 1.0) < 0.2;
     pt.cheeseman_bennett = cheeseman_bennett_ratio(z);
