@@ -354,52 +354,39 @@ SpawnResult spawn_once(const std::string& spawning, std::uint64_t seed, double w
 
 namespace {
 
-// What cluster mode must spawn at one impact, written from SPEC 5 and the paper's Eqs. 26, 30:
-// N_B = n0 + f is the mixture of the integer outcomes n0 (probability 1 - f) and n0 + 1 (f); in
-// outcome N the N + 1 grains of weight w are normal with mean V_R / (N + 1) and variances
-// V_Ri^2 N / (N + 1)^2; the grains that leave are those with v_z above sqrt(2 g d), whose
-// share, mean and variance are those of the upper truncated normal (Johnson, Kotz &
-// Balakrishnan 1994, ch. 13). `up` sums what leaves, `all` the whole mixture.
+// What cluster mode must spawn at one impact where N_B + 1 exceeds its K clusters, written from
+// SPEC 5 and the paper's Eqs. 26, 30 with the fractional N_B: the N_B + 1 grains of weight w are
+// normal with mean V_R / (N_B + 1) and variances V_Ri^2 N_B / (N_B + 1)^2; the grains that leave
+// are those with v_z above sqrt(2 g d), whose share, mean and variance are those of the upper
+// truncated normal (Johnson, Kotz & Balakrishnan 1994, ch. 13). `up` sums what leaves, `all`
+// the whole outcome.
 struct Expected {
   double W_up = 0.0, E2_up = 0.0, W_all = 0.0, E2_all = 0.0;  // sum w, sum w |v|^2
   V3 P_up{}, P_all{};
-  std::size_t clusters = 0;  // sigma points: 4 per outcome with spread, 1 for N = 0
 };
 
 Expected expected_spawn(const V3& VR, double nb, double w, double d) {
   Expected x;
-  const double a = std::sqrt(2.0 * kG * d), n0 = std::floor(nb), f = nb - n0;
-  for (int k = 0; k < 2; ++k) {
-    const double N = n0 + k, p = k == 0 ? 1.0 - f : f;
-    if (p <= 0.0) continue;
-    const double grains = w * (N + 1.0) * p;
-    V3 mu, var;
-    for (int i = 0; i < 3; ++i) {
-      mu[i] = VR[i] / (N + 1.0);
-      var[i] = VR[i] * VR[i] * N / ((N + 1.0) * (N + 1.0));
-    }
-    x.W_all += grains;
-    for (int i = 0; i < 3; ++i) {
-      x.P_all[i] += grains * mu[i];
-      x.E2_all += grains * (mu[i] * mu[i] + var[i]);
-    }
-    double share = mu[2] > a ? 1.0 : 0.0, mz = mu[2], vz = 0.0;
-    if (var[2] > 0.0) {
-      const double sd = std::sqrt(var[2]), alpha = (a - mu[2]) / sd;
-      share = 0.5 * std::erfc(alpha / std::sqrt(2.0));
-      const double lambda = std::exp(-0.5 * alpha * alpha) / std::sqrt(2.0 * kPi) / share;
-      mz = mu[2] + sd * lambda;
-      vz = var[2] * (1.0 + alpha * lambda - lambda * lambda);
-    }
-    if (share <= 0.0) continue;
-    x.clusters += var[2] > 0.0 ? 4 : 1;
-    const double g = grains * share;
-    x.W_up += g;
-    x.P_up[0] += g * mu[0];
-    x.P_up[1] += g * mu[1];
-    x.P_up[2] += g * mz;
-    x.E2_up += g * (mu[0] * mu[0] + var[0] + mu[1] * mu[1] + var[1] + mz * mz + vz);
+  const double a = std::sqrt(2.0 * kG * d);
+  const double grains = w * (nb + 1.0);
+  V3 mu, var;
+  for (int i = 0; i < 3; ++i) {
+    mu[i] = VR[i] / (nb + 1.0);
+    var[i] = VR[i] * VR[i] * nb / ((nb + 1.0) * (nb + 1.0));
   }
+  x.W_all = grains;
+  for (int i = 0; i < 3; ++i) {
+    x.P_all[i] = grains * mu[i];
+    x.E2_all += grains * (mu[i] * mu[i] + var[i]);
+  }
+  const double sd = std::sqrt(var[2]), alpha = (a - mu[2]) / sd;
+  const double share = 0.5 * std::erfc(alpha / std::sqrt(2.0));
+  const double lambda = std::exp(-0.5 * alpha * alpha) / std::sqrt(2.0 * kPi) / share;
+  const double mz = mu[2] + sd * lambda, vz = var[2] * (1.0 + alpha * lambda - lambda * lambda);
+  const double g = grains * share;
+  x.W_up = g;
+  x.P_up = {g * mu[0], g * mu[1], g * mz};
+  x.E2_up = g * (mu[0] * mu[0] + var[0] + mu[1] * mu[1] + var[1] + mz * mz + vz);
   return x;
 }
 
@@ -408,50 +395,68 @@ Expected expected_spawn(const V3& VR, double nb, double w, double d) {
 TEST_CASE("bombardment cluster mode: the spawned set carries m V_R and E_R = m |V_R|^2 / 2 (Eqs. 25, 27)") {
   const double w = 1000.0;
   const double d = 100e-6;
-  // A slow grazing impact (N_B ~ 0.1: the rebound grain alone or a pair) and a faster one
-  // (N_B ~ 7: both outcomes spread, part of each staying in the bed).
-  for (const V3 v0 : {V3{0.5, 0.1, -0.1}, V3{2.0, 0.5, -0.6}}) {
-    for (const std::string spawning : {"sigma_points", "sampled"}) {
-      CAPTURE(spawning);
-      CAPTURE(v0[2]);
-      const SpawnResult r = spawn_once(spawning, 1, w, v0);
-      const V3 V0 = r.impact.velocity_mps;
-      const V3 VR = eq20_rebound(V0);
-      const double nb = eq19_grains(eq18_crater(std::sqrt(norm2(V0)), angle_to_ground(V0), d), d);
-      CHECK(r.impact.ejected_grains == doctest::Approx(nb).epsilon(1e-12));
-      CHECK(r.impact.weight == w);
-      const Expected x = expected_spawn(VR, nb, w, d);
-      // The whole mixture carries the impact's momentum and energy (Eqs. 25, 27): w V_R, E_R.
-      const double P_ref = w * std::sqrt(norm2(VR)), E_ref = 0.5 * w * norm2(VR);
-      CHECK(x.W_all == doctest::Approx(w * (nb + 1.0)).epsilon(1e-12));
-      for (int i = 0; i < 3; ++i) CHECK(std::abs(x.P_all[i] - w * VR[i]) <= 1e-12 * P_ref);
-      CHECK(0.5 * x.E2_all == doctest::Approx(E_ref).epsilon(1e-12));
-      // What leaves the ground: the upper part of it.
-      REQUIRE(!r.born.empty());
-      CHECK(r.born.front().kind == EventKind::rebound);
-      CHECK(r.born.front().cluster_id == r.impact.cluster_id);
-      V3 P{};
-      double W = 0.0, E2 = 0.0;
-      for (const DustEvent& e : r.born) {
-        CHECK(e.velocity_mps[2] > std::sqrt(2.0 * kG * d));
-        if (e.kind == EventKind::ejection) CHECK(e.other_id == r.impact.cluster_id);
-        W += e.weight;
-        for (int i = 0; i < 3; ++i) P[i] += e.weight * e.velocity_mps[i];
-        E2 += e.weight * norm2(e.velocity_mps);
-      }
-      MESSAGE(spawning << ": V0 = (" << V0[0] << ", " << V0[1] << ", " << V0[2] << "), N_B = " << nb
-                       << ", " << r.born.size() << " clusters leave with " << W << " of "
-                       << w * (nb + 1.0) << " grains (expected " << x.W_up << ")");
-      CHECK(W == doctest::Approx(x.W_up).epsilon(1e-12));
-      CHECK(std::abs(P[0] - x.P_up[0]) <= 1e-12 * P_ref);
-      CHECK(std::abs(P[1] - x.P_up[1]) <= 1e-12 * P_ref);
-      if (spawning == "sigma_points") {
-        CHECK(r.born.size() == x.clusters);
-        CHECK(std::abs(P[2] - x.P_up[2]) <= 1e-12 * P_ref);
-        CHECK(E2 == doctest::Approx(x.E2_up).epsilon(1e-12));
-      }
+  // An impact with N_B ~ 7, above the K = 4 clusters' 3: K clusters carry it, part of it staying
+  // in the bed.
+  const V3 v0{2.0, 0.5, -0.6};
+  for (const std::string spawning : {"sigma_points", "sampled"}) {
+    CAPTURE(spawning);
+    const SpawnResult r = spawn_once(spawning, 1, w, v0);
+    const V3 V0 = r.impact.velocity_mps;
+    const V3 VR = eq20_rebound(V0);
+    const double nb = eq19_grains(eq18_crater(std::sqrt(norm2(V0)), angle_to_ground(V0), d), d);
+    CHECK(r.impact.ejected_grains == doctest::Approx(nb).epsilon(1e-12));
+    REQUIRE(nb + 1.0 > 4.0);
+    CHECK(r.impact.weight == w);
+    const Expected x = expected_spawn(VR, nb, w, d);
+    // The whole outcome carries the impact's momentum and energy (Eqs. 25, 27): w V_R, E_R.
+    const double P_ref = w * std::sqrt(norm2(VR)), E_ref = 0.5 * w * norm2(VR);
+    CHECK(x.W_all == doctest::Approx(w * (nb + 1.0)).epsilon(1e-12));
+    for (int i = 0; i < 3; ++i) CHECK(std::abs(x.P_all[i] - w * VR[i]) <= 1e-12 * P_ref);
+    CHECK(0.5 * x.E2_all == doctest::Approx(E_ref).epsilon(1e-12));
+    // What leaves the ground: the upper part of it, in K = 4 clusters.
+    REQUIRE(!r.born.empty());
+    CHECK(r.born.size() == 4);
+    CHECK(r.born.front().kind == EventKind::rebound);
+    CHECK(r.born.front().cluster_id == r.impact.cluster_id);
+    V3 P{};
+    double W = 0.0, E2 = 0.0;
+    for (const DustEvent& e : r.born) {
+      CHECK(e.velocity_mps[2] > std::sqrt(2.0 * kG * d));
+      if (e.kind == EventKind::ejection) CHECK(e.other_id == r.impact.cluster_id);
+      W += e.weight;
+      for (int i = 0; i < 3; ++i) P[i] += e.weight * e.velocity_mps[i];
+      E2 += e.weight * norm2(e.velocity_mps);
+    }
+    MESSAGE(spawning << ": V0 = (" << V0[0] << ", " << V0[1] << ", " << V0[2] << "), N_B = " << nb
+                     << ", " << r.born.size() << " clusters leave with " << W << " of "
+                     << w * (nb + 1.0) << " grains (expected " << x.W_up << ")");
+    CHECK(W == doctest::Approx(x.W_up).epsilon(1e-12));
+    CHECK(std::abs(P[0] - x.P_up[0]) <= 1e-12 * P_ref);
+    CHECK(std::abs(P[1] - x.P_up[1]) <= 1e-12 * P_ref);
+    if (spawning == "sigma_points") {
+      CHECK(std::abs(P[2] - x.P_up[2]) <= 1e-12 * P_ref);
+      CHECK(E2 == doctest::Approx(x.E2_up).epsilon(1e-12));
     }
   }
+}
+
+TEST_CASE("bombardment cluster mode: an impact with N_B + 1 within K is the paper's outcome, each grain a cluster of weight w") {
+  // N_B ~ 0.1 (a slow grazing impact): the rebound grain alone or a pair, never more clusters
+  // than grains, each carrying the impacting weight.
+  const double w = 1000.0;
+  const V3 v0{0.5, 0.1, -0.1};
+  long pairs = 0, singles = 0;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    const SpawnResult r = spawn_once("sigma_points", seed, w, v0);
+    const double nb = r.impact.ejected_grains;
+    REQUIRE(nb + 1.0 <= 4.0);
+    CHECK(r.born.size() <= 2);
+    for (const DustEvent& e : r.born) CHECK(e.weight == w);
+    if (r.ejections == 1) ++pairs;
+    if (r.born.size() == 1 && r.ejections == 0) ++singles;
+  }
+  MESSAGE(pairs << " of 200 impacts spawned an ejectum, " << singles << " only rebounded");
+  CHECK(pairs + singles > 0);
 }
 
 namespace {
@@ -511,9 +516,15 @@ TEST_CASE("bombardment cluster mode: what leaves, what rests on the surface and 
     CAPTURE(v0[2]);
     const int n = 20000;
     const Outcome p = impact_outcome("particle", n, v0);
-    const Outcome c = impact_outcome("cluster", 1, v0);
-    const double se_up = std::sqrt(std::max(0.0, p.up_sq - p.up * p.up) / n);
-    const double se_rest = std::sqrt(p.rest * (1.0 - p.rest) / n);  // a Bernoulli per impact
+    const Outcome c = impact_outcome("cluster", n, v0);
+    // Where N_B + 1 is within cluster mode's K it draws the paper's outcome too, and its
+    // average has a standard error of its own; above it every impact gives the expectation.
+    const auto se_of = [n](const Outcome& o) {
+      return std::sqrt(std::max(0.0, o.up_sq - o.up * o.up) / n);
+    };
+    const double se_up = std::hypot(se_of(p), se_of(c));
+    const double se_rest = std::hypot(std::sqrt(p.rest * (1.0 - p.rest) / n),  // a Bernoulli
+                                      std::sqrt(std::max(0.0, c.rest * (1.0 - c.rest)) / n));
     MESSAGE("V0 = (" << v0[0] << ", " << v0[1] << ", " << v0[2] << "): grains up per impact "
                      << p.up << " +- " << se_up << " (particle), " << c.up << " (cluster); resting "
                      << p.rest << " +- " << se_rest << ", " << c.rest << "; bed cells "

@@ -5,22 +5,20 @@
 // cascade starts (~0.45 s) and passes 2e5 particles near 0.83 s; far beyond that it is not
 // affordable on CI (nor anywhere: that is the paper's 2.2 s wall).
 //
-// Checked: what the model guarantees whatever the noise of one realisation - the budget, the
-// ledgers, and the growth rate of the represented grains in the exponential phase, within 10%
-// (four particle-mode seeds gave 28.7 to 29.9 1/s over 0.80-0.85 s; cluster mode measured 27.1
-// against this seed's 28.1), and the 0.1 L1 of the heights in the paper's 0.25 m bins (all of
-// the weight is in the first). Reported with WARN: the issue's 10% agreement of the counts
-// (measured 0.995, 0.994 and 0.895 at 0.75, 0.80 and 0.85 s; the four seeds scatter by about
-// +-10% at 0.80 s), and the 0.1 L1 of the speed histograms (0.24, 0.16, 0.13) and of the
-// heights in octaves (0.26, 0.21, 0.26). The speed miss is cluster mode's own realisation
-// noise: at this budget two cluster-mode seeds differ by 0.10-0.29 in speed L1, two particle
-// seeds by 0.02-0.03. The height miss is a bias of the merge, whose pair sits at its group's
-// mean height (0.5 m cells over grains that hop within 6 cm; particle seeds agree to 0.016):
-// cells in octaves of height remove it (0.05-0.18) but turn the counts from 4-41% high to
-// 9-31% low (three seeds, velocity-grid flow). With the pair along the group's 3-D principal
-// axis as well, seven seeds gave 0.11 in heights, 0.13 in speeds and 0.78-0.88 of the grains,
-// but the 30 s long run then held 1.76e6 live clusters against its budget of 1e6 at 13.7 s
-// (octave groups are too small for the four budget sweeps), so neither is used yet.
+// Checked, as the issue asks, for this one realisation (seed 1 in both modes): the counts of
+// represented grains within 10% at 0.75, 0.80 and 0.85 s (measured 1.000, 0.969, 0.995), the
+// L1 of the speed histograms (0.075, 0.084, 0.079) and of the heights in octaves (0.035,
+// 0.048, 0.051) within 0.1, the 0.1 L1 of the heights in the paper's 0.25 m bins (all of the
+// weight is in the first, so it cannot tell the modes apart: hence the octaves, below 0.5 mm,
+// 0.5-1 mm, ... 0.256-0.512 m), the growth rate of the cascade within 10% (28.00 and 27.95
+// 1/s), the budget and the ledgers. The budget, 1e5, is a quarter of particle mode's 4e5
+// particles at 0.85 s; at 3e4 (a fourteenth) the merging's loss shows (speed L1 0.08-0.25).
+// Realisation noise, measured in one velocity-grid wake (not this test's direct flow): three
+// particle seeds scatter by up to 16% in grains at 0.85 s (3.54, 3.48, 4.12e5) and by 0.04-0.05
+// (speeds) and 0.01 (octaves) in L1. Six cluster seeds gave 0.78-0.94 of particle seed 1's
+// grains at 0.85 s, and -13% to +6% at 0.70 s, before any merging; three of them came within
+// 0.07-0.12 (speeds) and 0.03-0.08 (octaves) of it. So these checks hold for this realisation,
+// not for every one.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -89,7 +87,7 @@ TEST_CASE("bombardment modes: cluster mode against particle mode on the Bo105 10
   dustwake::Case c_case = p_case;
   c_case.dust->bombardment->mode = dustwake::BombardmentMode::cluster;
   dustwake::MergeSettings merge;
-  merge.budget = 30000;
+  merge.budget = 100000;
   c_case.dust->merge = merge;
 
   dustwake::Simulation sim(p_case);
@@ -122,9 +120,9 @@ TEST_CASE("bombardment modes: cluster mode against particle mode on the Bo105 10
                      << P.clusters().size() << "), cluster " << gc << " (clusters "
                      << C.clusters().size() << "), ratio " << gc / gp << "; L1 heights "
                      << height_l1 << " (in octaves " << octave_l1 << "), speeds " << speed_l1);
-      WARN(std::abs(gc / gp - 1.0) <= 0.10);
-      WARN(speed_l1 <= 0.1);
-      WARN(octave_l1 <= 0.1);
+      CHECK(std::abs(gc / gp - 1.0) <= 0.10);
+      CHECK(speed_l1 <= 0.1);
+      CHECK(octave_l1 <= 0.1);
       CHECK(height_l1 <= 0.1);
       ++next;
     }

@@ -52,7 +52,9 @@ enum class DragLaw { schiller_naumann, stokes };
 enum class BombardmentMode {
   particle,  ///< the paper's: integer ejecta (unbiased stochastic rounding of N_B), one
              ///< cluster each with the impacting cluster's weight, Box-Muller velocities
-  cluster,   ///< fractional N_B: the rebound cluster plus K clusters for all the ejecta
+  cluster,   ///< fractional N_B: where N_B + 1 > K, K clusters carry all the grains that
+             ///< leave (sigma points or draws, exact weight, momentum and covariance); where
+             ///< N_B + 1 <= K, particle mode's outcome, each grain a cluster of weight w
 };
 
 /// How the K ejecta clusters of cluster mode get their velocities.

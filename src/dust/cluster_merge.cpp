@@ -1,9 +1,9 @@
 // Velocity-coincidence merging of clusters (SPEC 6; the contract is in cluster_merge.hpp).
 //
 // One sweep: key every eligible cluster by (size class, state, spatial cell, velocity cell),
-// sort the keys (then id, for a strict order), and merge each run of equal keys and equal
-// diameter and density bits of >= 3 members into two clusters. O(n log n) in the eligible
-// count; the key array and the keep mask are the only allocations, one each per call.
+// sort the keys (then id, for a strict order), and merge runs of equal keys and equal diameter
+// and density bits of >= 3 members into two clusters, the largest runs first, until the count
+// is down to the target (budget) or the cell to its cap. O(n log n) in the eligible count.
 #include "dust/cluster_merge.hpp"
 
 #include <algorithm>
@@ -19,7 +19,24 @@
 namespace dustwake::dust {
 namespace {
 
-constexpr int kMaxSweeps = 4;  // budget sweeps with cell and bin edges x1, x2, x4, x8
+constexpr int kMaxSweeps = 12;  // budget sweeps with cell and bin edges x1, x2, ... x2048
+// A pass over budget merges down to this fraction of it, not further: every merge loses the
+// group's higher moments (its spread beyond the variance, its extent in space), so the fewer
+// the better; the margin keeps the next steps' births from triggering a pass at once.
+constexpr double kBudgetTarget = 0.9;
+
+// One velocity group of a sweep: keys [begin, end) of one (class, state, cell, velocity cell).
+struct Group {
+  std::size_t begin, end;
+  std::size_t size() const { return end - begin; }
+};
+
+// The groups in order of merging: the largest first (the most coincident clusters, whose merge
+// loses least per cluster removed), then in key order, so the choice is deterministic.
+void largest_first(std::vector<Group>& groups) {
+  std::stable_sort(groups.begin(), groups.end(),
+                   [](const Group& a, const Group& b) { return a.size() > b.size(); });
+}
 
 bool is_mergeable(const ClusterStore& s, std::size_t i) {
   return s.weight[i] > 0.0 && s.state[i] != ClusterState::bed && std::isfinite(s.x[i]) &&
@@ -38,6 +55,17 @@ bool same_grain(const ClusterStore& s, std::size_t i, std::size_t j) {
 std::int32_t cell_of(double v, double inv_edge, double shift) {
   const double c = std::floor(v * inv_edge + shift);
   return static_cast<std::int32_t>(std::clamp(c, -1e9, 1e9));
+}
+
+// The vertical cell: in the boundary layer, octaves of height above kOctaveFloorM (as many
+// octaves a cell as the sweep's scale), since grains there hop within millimetres to
+// centimetres of the bed, where the log-law wind grows with ln z, and a 0.5 m cell would put a
+// grain 2 mm up and one 30 mm up at their mean height; elsewhere cells of the spatial edge.
+constexpr double kOctaveFloorM = 1e-4;
+std::int32_t height_cell(const ClusterStore& s, std::size_t i, double inv_edge, double scale,
+                         double shift) {
+  if (s.state[i] != ClusterState::boundary_layer) return cell_of(s.z[i], inv_edge, shift);
+  return cell_of(std::log2(std::max(s.z[i], kOctaveFloorM) / kOctaveFloorM), 1.0 / scale, shift);
 }
 
 // 24 bits of a hash of the diameter and density bits (the SplitMix64 finaliser, Steele, Lea &
@@ -199,6 +227,7 @@ MergeStatistics merge_clusters(ClusterStore& s, const MergeSettings& m, double t
   st.clusters_before = live;
   st.clusters_after = live;
   const bool over_budget = live > m.budget;
+  const long target = long(kBudgetTarget * double(m.budget));
   // Under budget, only a cell holding more than the cap can merge: none can if all cannot.
   if (!over_budget && live <= m.per_cell_cap) return st;
 
@@ -207,7 +236,7 @@ MergeStatistics merge_clusters(ClusterStore& s, const MergeSettings& m, double t
   std::vector<char> keep;
   boost::random::uniform_real_distribution<double> u01(0.0, 1.0);
   for (int sweep = 0; sweep < (over_budget ? kMaxSweeps : 1); ++sweep) {
-    if (over_budget && live <= m.budget) break;
+    if (over_budget && live <= target) break;
     // Cell and bin edges double with each budget sweep; the grid origins move by a random
     // fraction of a cell each sweep, so that no cell boundary stays in place and heavy clusters
     // do not accumulate systematically at fixed points (WarpX shifts its bins likewise).
@@ -222,7 +251,7 @@ MergeStatistics merge_clusters(ClusterStore& s, const MergeSettings& m, double t
       if (!is_mergeable(s, i)) continue;
       const std::int32_t c[6] = {
           cell_of(s.x[i], inv_h, shift[0]),  cell_of(s.y[i], inv_h, shift[1]),
-          cell_of(s.z[i], inv_h, shift[2]),  cell_of(s.vx[i], inv_b, shift[3]),
+          height_cell(s, i, inv_h, scale, shift[2]),  cell_of(s.vx[i], inv_b, shift[3]),
           cell_of(s.vy[i], inv_b, shift[4]), cell_of(s.vz[i], inv_b, shift[5])};
       const auto grain_state = std::int32_t(grain_hash(s, i) << 8 | std::uint64_t(s.state[i]));
       keys.push_back(Key{{pack(s.size_class[i], grain_state), pack(c[0], c[1]), pack(c[2], c[3]),
@@ -234,28 +263,49 @@ MergeStatistics merge_clusters(ClusterStore& s, const MergeSettings& m, double t
 
     const std::size_t n_before = s.size();
     keep.assign(n_before, 1);
-    const Key* const end = keys.data() + keys.size();
-    for (const Key* c = keys.data(); c != end;) {
-      const Key* c_end = c + 1;
-      while (c_end != end && c_end->same_cell(*c)) ++c_end;
-      if (over_budget || c_end - c > m.per_cell_cap) {
-        for (const Key* g = c; g != c_end;) {
-          const Key* g_end = g + 1;
+    const Key* const k0 = keys.data();
+    const auto merge = [&](const Group& g) {
+      merge_group(s, k0 + g.begin, k0 + g.end, time_s, rng, keep);
+      ++st.groups;
+      live -= long(g.size()) - 2;
+    };
+    // Over budget: groups of every cell, merged largest first until the count is down to the
+    // target. Under it: in each cell above the cap, its groups largest first until the cell is
+    // down to the cap (or out of groups).
+    std::vector<Group> candidates, in_cell;
+    for (std::size_t c = 0; c != keys.size();) {
+      std::size_t c_end = c + 1;
+      while (c_end != keys.size() && keys[c_end].same_cell(keys[c])) ++c_end;
+      const long excess = long(c_end - c) - m.per_cell_cap;
+      if (over_budget || excess > 0) {
+        in_cell.clear();
+        for (std::size_t g = c; g != c_end;) {
+          std::size_t g_end = g + 1;
           // Diameter and density are one class's in practice; clusters of other bits (sorted
           // apart by the grain hash, or split here on a collision) merge apart, as one group
           // could not conserve both weight and mass.
-          while (g_end != c_end && g_end->same_velocity_cell(*g) &&
-                 same_grain(s, g_end->slot, g->slot))
+          while (g_end != c_end && keys[g_end].same_velocity_cell(keys[g]) &&
+                 same_grain(s, keys[g_end].slot, keys[g].slot))
             ++g_end;
-          if (g_end - g >= 3) {
-            merge_group(s, g, g_end, time_s, rng, keep);
-            ++st.groups;
-            live -= long(g_end - g) - 2;
-          }
+          if (g_end - g >= 3) in_cell.push_back(Group{g, g_end});
           g = g_end;
+        }
+        if (over_budget) {
+          candidates.insert(candidates.end(), in_cell.begin(), in_cell.end());
+        } else {
+          largest_first(in_cell);
+          long left = excess;
+          for (std::size_t k = 0; k < in_cell.size() && left > 0; ++k) {
+            merge(in_cell[k]);
+            left -= long(in_cell[k].size()) - 2;
+          }
         }
       }
       c = c_end;
+    }
+    if (over_budget) {
+      largest_first(candidates);
+      for (std::size_t k = 0; k < candidates.size() && live > target; ++k) merge(candidates[k]);
     }
     if (s.size() != n_before) {
       keep.resize(s.size(), 1);  // the merged clusters appended in this sweep stay

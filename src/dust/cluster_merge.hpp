@@ -37,11 +37,15 @@ long count_mergeable(const ClusterStore& s);
 
 /// One merge call over the store, meant for the dust step after impacts.
 ///
-/// Trigger: when count_mergeable(s) > m.budget, every velocity group of >= 3 members merges;
-/// while the count is still above budget the sweep is repeated with the cell and bin edges
-/// doubled, at most 4 sweeps in all (edges x1, x2, x4, x8). Otherwise one sweep merges the
-/// velocity groups (>= 3 members) of those (cell, class, state) whose population exceeds
-/// m.per_cell_cap; such a cell may stay above the cap when its velocities are spread out.
+/// Trigger: when count_mergeable(s) > m.budget, velocity groups of >= 3 members merge, the
+/// largest first, until the count is down to 0.9 m.budget; while groups run out before that,
+/// the sweep is repeated with the cell and bin edges doubled, at most 12 sweeps in all (edges
+/// x1 to x2048, by which every cluster of a class and state shares one cell). Otherwise one
+/// sweep merges, in each (cell, class, state) whose population exceeds m.per_cell_cap, its
+/// velocity groups (>= 3 members) largest first until the cell is down to the cap; such a cell
+/// may stay above the cap when its velocities are spread out. In the boundary layer the
+/// vertical cells are octaves of height above 0.1 mm (as many octaves a cell as the sweep's
+/// edge factor), since its grains hop within millimetres to centimetres of the bed.
 /// Each sweep draws fresh grid origins (six uniform fractions of a cell) from `rng`, and one
 /// direction per merged group.
 /// @pre m.cell_size_m > 0, m.velocity_bin_mps > 0, m.per_cell_cap >= 2, m.budget >= 0.

@@ -191,6 +191,10 @@ struct DustCloud::Impl {
       if (z >= -1.0 && z <= 1.0) return z;
     }
   }
+  // K: the clusters that carry one impact's ejecta in cluster mode.
+  static int clusters_per_impact(const BombardmentSettings& b) {
+    return b.spawning == EjectaSpawning::sigma_points ? 4 : b.ejecta_clusters;
+  }
   double uniform() { return boost::random::uniform_01<double>()(bombardment_rng); }
   // SPEC 5: the ejecta's velocities by Box-Muller from Boost.Random uniforms.
   double standard_normal() { return dust::box_muller(1.0 - uniform(), uniform()); }
@@ -358,11 +362,25 @@ struct DustCloud::Impl {
         born_v.push_back(vr);
         born_w.push_back(w);
       }
-    } else if (b.mode == BombardmentMode::particle) {
-      // The paper's model: an integer N by unbiased stochastic rounding, the N + 1 grains
-      // (the rebound one first) drawn from the normal of Eqs. 26 and 30 by Box-Muller; an
-      // ejectum too slow to leave stays in the bed (nothing is taken from it).
-      const long n = dust::stochastic_round(nb, uniform());
+    } else if (b.mode == BombardmentMode::particle || nb + 1.0 <= double(clusters_per_impact(b))) {
+      // The paper's model: an integer N by unbiased stochastic rounding (as far as the cell's
+      // erodible mass allows: outside the bed an impact only rebounds), the N + 1 grains (the
+      // rebound one first) drawn from the normal of Eqs. 26 and 30 by Box-Muller; an ejectum
+      // too slow to leave goes back into the bed. Cluster mode
+      // takes it too where the N_B + 1 grains are no more than the K clusters that would carry
+      // them: then each grain is a cluster of weight w. K clusters for every slow impact (N_B
+      // of 0.1 to 3 is most of them on the 100 um Bo105 case) made the cluster count grow by a
+      // factor of about 5 a hop, against particle mode's 1 + N_B / 2, and the merge that had to
+      // undo it biased the cascade (represented grains 0.6-1.2 of particle mode's, heights'
+      // octave L1 0.2-0.8, before merging was needed for the grains themselves).
+      long n = dust::stochastic_round(nb, uniform());
+      const double grain_kg_w = w * grain_kg;  // one ejectum of the impacting cluster's weight
+      const double want_kg = double(n) * grain_kg_w;
+      const double taken = n > 0 ? take_from_bed(px, py, cls, want_kg) : 0.0;
+      if (taken < want_kg) {  // the cell is (nearly) exhausted: the whole ejecta it holds
+        n = long(std::floor(taken / grain_kg_w));
+        give_to_bed(px, py, cls, std::max(0.0, taken - double(n) * grain_kg_w));
+      }
       const dust::EjectaMoments m = dust::ejecta_moments(vr, double(n));
       const Vec3 sd = {std::sqrt(m.variance[0]), std::sqrt(m.variance[1]), std::sqrt(m.variance[2])};
       for (long k = 0; k <= n; ++k) {
@@ -371,15 +389,11 @@ struct DustCloud::Impl {
         const bool up = v[2] > lift_off_vz;
         if (k == 0) first_is_rebound = up;
         if (!up) {
-          if (k > 0) ++counters.returned_to_bed;
-          continue;
-        }
-        if (k > 0) {
-          const double taken = take_from_bed(px, py, cls, w * grain_kg);
-          if (taken < w * grain_kg) {  // the cell is exhausted: give back the part
-            give_to_bed(px, py, cls, taken);
-            break;
+          if (k > 0) {
+            give_to_bed(px, py, cls, grain_kg_w);
+            ++counters.returned_to_bed;
           }
+          continue;
         }
         born_v.push_back(v);
         born_w.push_back(w);
@@ -430,57 +444,50 @@ struct DustCloud::Impl {
     }
   }
 
-  // Cluster mode: the expectation of the paper's particle model, carried by a few weighted
-  // clusters. N_B = n0 + f (as far as the cell's erodible mass allows) is the mixture of the
-  // integer outcomes n0 (probability 1 - f) and n0 + 1 (probability f); outcome N has N + 1
-  // grains of weight w with mean V_R / (N + 1) and variances V_Ri^2 N / (N + 1)^2 (Eqs. 26,
-  // 30). Of each outcome only the grains that leave the ground are spawned: the vertical normal
-  // truncated at the lift-off speed, whose share p_up, mean and variance are closed forms
-  // (Johnson, Kotz & Balakrishnan, ch. 13). The spawned clusters (sigma points, or K draws)
-  // reproduce that share, mean and covariance. Of the grains that stay down, `resting` is the
-  // impacting grains' part, w (1 - p_up) per outcome as for particle mode's grain 0, which
-  // stays on the surface; `returned` is the ejecta's, w N (1 - p_up), which stays in the bed.
+  // Cluster mode where N_B + 1 exceeds K: the fractional N_B of SPEC 5 in Eqs. 26 and 30, the
+  // w (N_B + 1) grains (N_B as far as the cell's erodible mass allows) normal with mean
+  // V_R / (N_B + 1) and variances V_Ri^2 N_B / (N_B + 1)^2, so that they carry w V_R and
+  // w |V_R|^2 / 2 exactly. Only the grains that leave the ground are spawned: the vertical
+  // normal truncated at the lift-off speed, whose share p_up, mean and variance are closed
+  // forms (Johnson, Kotz & Balakrishnan, ch. 13). The K spawned clusters (sigma points, or K
+  // draws) reproduce that share, mean and covariance. Of the grains that stay down, `resting`
+  // is the impacting grains' part, w (1 - p_up) as for particle mode's grain 0, which stays on
+  // the surface; `returned` is the ejecta's, w N_B (1 - p_up), which stays in the bed.
   void spawn_cluster_mode(const BombardmentSettings& b, const Vec3& vr, double nb, double w,
                           double grain_kg, double px, double py, int cls, double lift_off_vz,
                           std::vector<Vec3>& born_v, std::vector<double>& born_w,
                           double& returned, double& resting) {
     const double taken = take_from_bed(px, py, cls, w * nb * grain_kg);
     const double n = taken / (w * grain_kg);
-    const double n0 = std::floor(n), f = n - n0;
     returned = resting = 0.0;  // grains that stay down: ejecta, and the impacting grains
-    for (int branch = 0; branch < 2; ++branch) {
-      const double N = n0 + branch, p = branch == 0 ? 1.0 - f : f;
-      if (!(p > 0.0)) continue;
-      const double grains = w * (N + 1.0) * p;
-      const dust::EjectaMoments m = dust::ejecta_moments(vr, N);
-      const double sz = std::sqrt(m.variance[2]);
-      if (!(sz > 0.0)) {  // N = 0: the grain rebounds with V_R
-        if (m.mean[2] > lift_off_vz) {
-          born_v.push_back(m.mean);
-          born_w.push_back(grains);
-        } else {
-          resting += grains;  // N = 0: the only grain is the impacting one
-        }
-        continue;
-      }
-      const dust::TruncatedNormal up = dust::truncated_above(m.mean[2], sz, lift_off_vz);
-      resting += w * p * (1.0 - up.share);
-      returned += w * N * p * (1.0 - up.share);
-      if (!(up.share > 0.0)) continue;
-      const Vec3 mean{m.mean[0], m.mean[1], up.mean};
-      const Vec3 var{m.variance[0], m.variance[1], up.variance};
-      std::vector<Vec3> spawned;
-      if (b.spawning == EjectaSpawning::sigma_points) {
-        for (const Vec3& v : dust::tetrahedral_sigma_points(mean, var)) spawned.push_back(v);
+    const dust::EjectaMoments m = dust::ejecta_moments(vr, n);
+    const double sz = std::sqrt(m.variance[2]);
+    if (!(sz > 0.0)) {  // the cell is exhausted: the grain rebounds with V_R
+      if (m.mean[2] > lift_off_vz) {
+        born_v.push_back(m.mean);
+        born_w.push_back(w);
       } else {
-        spawned = sampled_with_exact_moments(b.ejecta_clusters, mean, var, m.mean[2], sz, lift_off_vz);
+        resting = w;
       }
-      for (const Vec3& v : spawned) {
-        born_v.push_back(v);
-        born_w.push_back(grains * up.share / double(spawned.size()));
-      }
+      return;
     }
+    const dust::TruncatedNormal up = dust::truncated_above(m.mean[2], sz, lift_off_vz);
+    resting = w * (1.0 - up.share);
+    returned = w * n * (1.0 - up.share);
     if (returned > 0.0) ++counters.returned_to_bed;
+    if (!(up.share > 0.0)) return;
+    const Vec3 mean{m.mean[0], m.mean[1], up.mean};
+    const Vec3 var{m.variance[0], m.variance[1], up.variance};
+    std::vector<Vec3> spawned;
+    if (b.spawning == EjectaSpawning::sigma_points) {
+      for (const Vec3& v : dust::tetrahedral_sigma_points(mean, var)) spawned.push_back(v);
+    } else {
+      spawned = sampled_with_exact_moments(b.ejecta_clusters, mean, var, m.mean[2], sz, lift_off_vz);
+    }
+    for (const Vec3& v : spawned) {
+      born_v.push_back(v);
+      born_w.push_back(w * (n + 1.0) * up.share / double(spawned.size()));
+    }
   }
 
   // K draws: x and y from the normal, z from the normal truncated at the lift-off speed (by
