@@ -76,7 +76,9 @@ struct BombardmentSettings {
   double friction = 0.14;     ///< friction: Coulomb coefficient f of Eq. 20, [0, 10]
   double restitution = 0.6;   ///< restitution: e of Eq. 20, [0, 1]
   EjectaSpawning spawning = EjectaSpawning::sigma_points;  ///< spawning: "sigma_points" | "sampled"
-  int ejecta_clusters = 4;    ///< ejecta_clusters: K of "sampled", [2, 64] (sigma points: 4)
+  /// ejecta_clusters: K of "sampled", [2, 64] (sigma points: 4); an impact with N_B + 1 <= K
+  /// draws particle mode's outcome instead
+  int ejecta_clusters = 4;
   /// bed_cell_m: edge of the ground cells whose erodible mass ejection depletes, m, (0, 100],
   /// and at least dust.bed.size_m / kMaxBedCellsPerSide
   double bed_cell_m = 1.0;
