@@ -323,14 +323,16 @@ struct SpawnResult {
   long ejections = 0;
 };
 
-SpawnResult spawn_once(const std::string& spawning, std::uint64_t seed, double w, const V3& v0) {
+SpawnResult spawn_once(const std::string& spawning, std::uint64_t seed, double w, const V3& v0,
+                       const std::string& bombardment_extra = "") {
   // Stokes drag, so that the step can end just after the impact (closed-form fall time): the
   // born clusters cannot come down again inside it.
   const double z0 = 1e-4, tau = tau_stokes(100e-6);
   const double t1 = bisect_ground(0.0, 1.0, z0, v0[2], tau);
   auto cloud = make_cloud(head(seed, 100, false,
                                "drag = \"stokes\"\n[dust.bed]\nparticles = 0\nsize_m = 2.0\ncenter_m = [0, 0]\n"
-                               "[dust.bombardment]\nmode = \"cluster\"\nspawning = \"" + spawning + "\"\n") +
+                               "[dust.bombardment]\nmode = \"cluster\"\nspawning = \"" + spawning + "\"\n" +
+                                   bombardment_extra) +
                           cluster_toml(0.1, -0.2, z0, v0[0], v0[1], v0[2], 100, w));
   Recorder rec;
   rec.attach(*cloud);
@@ -438,6 +440,16 @@ TEST_CASE("bombardment cluster mode: the spawned set carries m V_R and E_R = m |
       CHECK(E2 == doctest::Approx(x.E2_up).epsilon(1e-12));
     }
   }
+}
+
+TEST_CASE("bombardment cluster mode: with restitution 0 nothing leaves, and the ejecta's mass goes back to the bed") {
+  // V_Rz = 0: the ejecta have no vertical spread, so none can rise; the ledger (checked in
+  // spawn_once to 1e-12) must still hold the w N_B grains taken from the cell.
+  const double w = 1000.0;
+  const SpawnResult r = spawn_once("sigma_points", 1, w, V3{2.0, 0.5, -0.6}, "restitution = 0.0\n");
+  CHECK(r.impact.ejected_grains + 1.0 > 4.0);
+  CHECK(r.born.empty());
+  CHECK(r.returned == 1);
 }
 
 TEST_CASE("bombardment cluster mode: an impact with N_B + 1 within K is the paper's outcome, each grain a cluster of weight w") {

@@ -366,9 +366,9 @@ struct DustCloud::Impl {
       // The paper's model: an integer N by unbiased stochastic rounding (as far as the cell's
       // erodible mass allows: outside the bed an impact only rebounds), the N + 1 grains (the
       // rebound one first) drawn from the normal of Eqs. 26 and 30 by Box-Muller; an ejectum
-      // too slow to leave goes back into the bed. Cluster mode
-      // takes it too where the N_B + 1 grains are no more than the K clusters that would carry
-      // them: then each grain is a cluster of weight w. K clusters for every slow impact (N_B
+      // too slow to leave goes back into the bed. Cluster mode takes it too where the N_B + 1
+      // grains are no more than the K clusters that would carry them: then each grain is a
+      // cluster of weight w. K clusters for every slow impact (N_B
       // of 0.1 to 3 is most of them on the 100 um Bo105 case) made the cluster count grow by a
       // factor of about 5 a hop, against particle mode's 1 + N_B / 2, and the merge that had to
       // undo it biased the cascade (represented grains 0.6-1.2 of particle mode's, heights'
@@ -462,16 +462,14 @@ struct DustCloud::Impl {
     returned = resting = 0.0;  // grains that stay down: ejecta, and the impacting grains
     const dust::EjectaMoments m = dust::ejecta_moments(vr, n);
     const double sz = std::sqrt(m.variance[2]);
-    if (!(sz > 0.0)) {  // the cell is exhausted: the grain rebounds with V_R
-      if (m.mean[2] > lift_off_vz) {
-        born_v.push_back(m.mean);
-        born_w.push_back(w);
-      } else {
-        resting = w;
-      }
+    if (!(sz > 0.0) && m.mean[2] > lift_off_vz) {  // N_B = 0 (an exhausted cell): a rebound
+      born_v.push_back(m.mean);
+      born_w.push_back(w);
       return;
     }
-    const dust::TruncatedNormal up = dust::truncated_above(m.mean[2], sz, lift_off_vz);
+    // No vertical spread otherwise means V_Rz = 0 (e = 0): nothing rises.
+    const dust::TruncatedNormal up =
+        sz > 0.0 ? dust::truncated_above(m.mean[2], sz, lift_off_vz) : dust::TruncatedNormal{};
     resting = w * (1.0 - up.share);
     returned = w * n * (1.0 - up.share);
     if (returned > 0.0) ++counters.returned_to_bed;
