@@ -278,6 +278,8 @@ MergeStatistics merge_clusters(ClusterStore& s, const MergeSettings& m, double t
       while (c_end != keys.size() && keys[c_end].same_cell(keys[c])) ++c_end;
       const long excess = long(c_end - c) - m.per_cell_cap;
       if (over_budget || excess > 0) {
+        // Over budget the groups gather across cells; under it each cell's are merged now.
+        std::vector<Group>& groups = over_budget ? candidates : in_cell;
         in_cell.clear();
         for (std::size_t g = c; g != c_end;) {
           std::size_t g_end = g + 1;
@@ -287,12 +289,10 @@ MergeStatistics merge_clusters(ClusterStore& s, const MergeSettings& m, double t
           while (g_end != c_end && keys[g_end].same_velocity_cell(keys[g]) &&
                  same_grain(s, keys[g_end].slot, keys[g].slot))
             ++g_end;
-          if (g_end - g >= 3) in_cell.push_back(Group{g, g_end});
+          if (g_end - g >= 3) groups.push_back(Group{g, g_end});
           g = g_end;
         }
-        if (over_budget) {
-          candidates.insert(candidates.end(), in_cell.begin(), in_cell.end());
-        } else {
+        if (!over_budget) {
           largest_first(in_cell);
           long left = excess;
           for (std::size_t k = 0; k < in_cell.size() && left > 0; ++k) {
