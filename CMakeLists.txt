@@ -48,6 +48,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS arkode nvecserial)
 find_package(Boost 1.74 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 # Random123 (Debian librandom123-dev) is header-only and has no CMake package.
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED
@@ -94,7 +95,7 @@ target_compile_options(dustwake_objects PRIVATE ${DUSTWAKE_WARNINGS})
 target_link_libraries(dustwake_objects
   PUBLIC Eigen3::Eigen
   PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared tomlplusplus::tomlplusplus
-          Boost::headers OpenMP::OpenMP_CXX)
+          nlohmann_json::nlohmann_json Boost::headers OpenMP::OpenMP_CXX)
 
 add_library(dustwake SHARED $<TARGET_OBJECTS:dustwake_objects>)
 add_library(dustwake::dustwake ALIAS dustwake)
@@ -116,7 +117,9 @@ target_link_libraries(dustwake
 # everything but dw_* local in this library.
 include(GenerateExportHeader)
 configure_file(capi/dustwake_version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/capi/dustwake_version.h @ONLY)
-add_library(dustwake_c SHARED capi/dustwake.cpp $<TARGET_OBJECTS:dustwake_objects>)
+add_library(dustwake_c SHARED capi/dustwake.cpp capi/dustwake_hub_loads.cpp
+            capi/dustwake_event_records.cpp capi/dustwake_frame.cpp
+            $<TARGET_OBJECTS:dustwake_objects>)
 add_library(dustwake::dustwake_c ALIAS dustwake_c)
 generate_export_header(dustwake_c BASE_NAME DW EXPORT_MACRO_NAME DW_API
                        EXPORT_FILE_NAME ${CMAKE_CURRENT_BINARY_DIR}/generated/capi/dustwake_export.h)
@@ -174,8 +177,9 @@ if(DUSTWAKE_BUILD_FORTRAN)
     target_include_directories(dustwake_fortran PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/fortran)
     target_link_libraries(dustwake_fortran PUBLIC dustwake_c)
     if(CMAKE_Fortran_COMPILER_ID STREQUAL "GNU")
-      # Standard Fortran 2008 at most (the module itself needs only Fortran 2003).
-      set(DUSTWAKE_FORTRAN_FLAGS -std=f2008 -Wall -Wextra -pedantic -Werror)
+      # Standard Fortran 2018 at most: the module is Fortran 2003 but for the optional
+      # arguments of its bind(c) interfaces (Fortran 2018, TS 29113).
+      set(DUSTWAKE_FORTRAN_FLAGS -std=f2018 -Wall -Wextra -pedantic -Werror)
       target_compile_options(dustwake_fortran PRIVATE ${DUSTWAKE_FORTRAN_FLAGS})
     endif()
     if(DUSTWAKE_BUILD_EXAMPLES)
@@ -192,7 +196,7 @@ if(DUSTWAKE_BUILD_CLI)
   set_target_properties(dustwake_cli PROPERTIES OUTPUT_NAME dustwake)
   target_include_directories(dustwake_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_options(dustwake_cli PRIVATE ${DUSTWAKE_WARNINGS})
-  target_link_libraries(dustwake_cli PRIVATE dustwake)
+  target_link_libraries(dustwake_cli PRIVATE dustwake nlohmann_json::nlohmann_json)
   # `dustwake plot` and `report` run tools/dustwake_plot.py (Python 3 with matplotlib): found
   # at ../share/dustwake/tools from the installed program, else in this source tree.
   target_compile_definitions(dustwake_cli PRIVATE

@@ -8,6 +8,14 @@ target_include_directories(velocity_grid_accuracy PRIVATE ${PROJECT_SOURCE_DIR}/
 target_compile_options(velocity_grid_accuracy PRIVATE ${DUSTWAKE_WARNINGS})
 target_link_libraries(velocity_grid_accuracy PRIVATE dustwake OpenMP::OpenMP_CXX)
 
+# A 60 Hz frame loop with a time budget (dw_sim_step_budget()) against the plain loop on the
+# default case and the realtime preset (a plain program over the C API: a trim and a few
+# hundred steps of the full case, too long to repeat as a benchmark; not a test).
+add_executable(frame_budget frame_budget.cpp)
+target_compile_options(frame_budget PRIVATE ${DUSTWAKE_WARNINGS})
+target_compile_definitions(frame_budget PRIVATE DUSTWAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(frame_budget PRIVATE dustwake_c)
+
 find_package(benchmark CONFIG QUIET)
 if(NOT benchmark_FOUND)
   message(STATUS "dustwake: Google Benchmark not found, bench/ is not built")

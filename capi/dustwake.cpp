@@ -6,13 +6,13 @@
 // change anything: a failed call leaves the handle as it was. A step that throws inside the
 // engine is undone from the state saved at the start of the call (DW_DISCARD); only if that
 // too fails is the handle marked failed, refusing all further work.
-#include "dustwake.h"
+#include "capi_internal.hpp"
 
-#include <omp.h>
 
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -35,159 +35,10 @@
 #include "io/atomic_file.hpp"
 #include "core/state_archive.hpp"
 
-namespace {
+namespace dustwake::capi {
 
-using dustwake::Case;
-using dustwake::ClusterState;
-using dustwake::DustCloud;
-using dustwake::Simulation;
+thread_local std::string thread_error;
 
-constexpr double kPi = 3.14159265358979323846;
-// An internal step is taken when it ends at or before the target plus this (dustwake.h).
-constexpr double kTimeSlack_s = 1e-9;
-
-// A failure the API itself diagnoses: a status with its message.
-struct Failure {
-  dw_status status;
-  std::string message;
-};
-
-[[noreturn]] void fail(dw_status status, std::string message) {
-  throw Failure{status, std::move(message)};
-}
-
-// Values in messages: in full by default, so that the caller sees exactly what it passed.
-std::string number(double v, int digits = 17) {
-  std::ostringstream s;
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
-
-void require_pointer(const void* p, const char* name) {
-  if (!p) fail(DW_ERR_NULL, std::string(name) + " is NULL");
-}
-
-void require_finite(double v, const char* name) {
-  if (!std::isfinite(v)) fail(DW_ERR_ARGUMENT, std::string(name) + " = " + number(v) + " is not finite");
-}
-
-// A 3-vector argument: each component finite and, with a limit, |v[k]| <= limit (in `unit`).
-// Messages name the component, "name[k]".
-void require_vector3(const double* v, const char* name, double limit = INFINITY,
-                     const char* unit = "") {
-  require_pointer(v, name);
-  for (int k = 0; k < 3; ++k) {
-    const std::string component = std::string(name) + "[" + std::to_string(k) + "]";
-    require_finite(v[k], component.c_str());
-    if (std::abs(v[k]) > limit)
-      fail(DW_ERR_ARGUMENT, component + " = " + number(v[k]) + " " + unit +
-                                " is out of range [-" + number(limit) + ", " + number(limit) + "]");
-  }
-}
-
-// n points of 3 doubles: n x 3 must not overflow, and arrays are needed only when n > 0.
-void require_points(std::size_t n, const void* in, const char* in_name, const void* out,
-                    const char* out_name) {
-  if (n > std::numeric_limits<std::size_t>::max() / (3 * sizeof(double)))
-    fail(DW_ERR_ARGUMENT, "n = " + std::to_string(n) + " points is too many to address");
-  if (n == 0) return;
-  require_pointer(in, in_name);
-  require_pointer(out, out_name);
-}
-
-// Sets the OpenMP thread count of this thread to the case's for the length of a call, then
-// gives the host back its own setting (the engine would otherwise change it for good).
-class ThreadScope {
- public:
-  explicit ThreadScope(int threads) : previous_(omp_get_max_threads()), set_(threads > 0) {
-    if (set_) omp_set_num_threads(threads);
-  }
-  ~ThreadScope() {
-    if (set_) omp_set_num_threads(previous_);
-  }
-  ThreadScope(const ThreadScope&) = delete;
-  ThreadScope& operator=(const ThreadScope&) = delete;
-
- private:
-  int previous_;
-  bool set_;
-};
-
-thread_local std::string thread_error;  // dw_last_error(NULL)
-
-}  // namespace
-
-struct dw_sim {
-  std::string case_text;             // what the handle was created from (for checkpoints)
-  std::string case_name;             // its file name, or "<string>", for messages
-  std::unique_ptr<dustwake::Engine> engine;  // the held case (collectives held after the trim)
-  double requested_s = 0.0;          // the caller's clock (dustwake.h, Time)
-  bool failed = false;               // a step threw inside the engine: the state is half-stepped
-  bool in_callback = false;
-  unsigned event_mask = 0;
-  dw_event_fn event_fn = nullptr;
-  void* event_user_data = nullptr;
-  mutable std::string last_error;
-
-  const Case& held() const { return engine->held(); }
-  Simulation& sim() { return engine->simulation(); }
-  const Simulation& sim() const { return std::as_const(*engine).simulation(); }
-  DustCloud* dust() { return engine->dust(); }
-  const DustCloud* dust() const { return std::as_const(*engine).dust(); }
-};
-
-namespace {
-
-// What a call may do: read the handle, or change it (refused from inside a callback).
-enum class Access { read, write };
-
-void record(std::string& slot, const char* function, const std::string& message) noexcept {
-  try {
-    slot = std::string(function) + ": " + message;
-  } catch (...) {
-    slot.clear();  // no memory for the message; the status still says what happened
-  }
-}
-
-dw_status failure(const dw_sim* sim, const char* function, dw_status status,
-                  const std::string& message) noexcept {
-  record(sim ? sim->last_error : thread_error, function, message);
-  return status;
-}
-
-// The one guard: every entry point with a handle is a call of this.
-template <class Body>
-dw_status guard(const dw_sim* sim, const char* function, Access access, Body&& body) noexcept {
-  try {
-    if (!sim) return failure(nullptr, function, DW_ERR_NULL, "sim is NULL");
-    if (sim->failed)
-      return failure(sim, function, DW_ERR_STATE,
-                     "an earlier step failed inside the engine; only dw_sim_destroy() is allowed");
-    if (access == Access::write && sim->in_callback)
-      return failure(sim, function, DW_ERR_STATE,
-                     "called from inside this handle's event callback, which may only query it");
-    body();
-    return DW_OK;
-  } catch (const Failure& f) {
-    return failure(sim, function, f.status, f.message);
-  } catch (const dustwake::CaseError& e) {
-    return failure(sim, function, DW_ERR_CASE, e.what());
-  } catch (const std::bad_alloc&) {
-    return failure(sim, function, DW_ERR_MEMORY, "out of memory");
-  } catch (const std::exception& e) {
-    return failure(sim, function, DW_ERR_INTERNAL, e.what());
-  } catch (...) {
-    return failure(sim, function, DW_ERR_INTERNAL, "unknown exception");
-  }
-}
-
-std::size_t checked_rotor(const dw_sim& s, std::size_t rotor) {
-  if (rotor >= s.sim().rotor_count())
-    fail(DW_ERR_ARGUMENT, "rotor = " + std::to_string(rotor) + " is out of range: the case has " +
-                              std::to_string(s.sim().rotor_count()) + " rotor(s), numbered from 0");
-  return rotor;
-}
 
 // Trim out of ground effect, then hold (dustwake::trim_and_hold, as dustwake run does). A handle
 // restored from a checkpoint holds the collectives it held instead of a new trim.
@@ -196,7 +47,6 @@ std::unique_ptr<dw_sim> make_sim(std::string text, std::string name,
   const Case c = dustwake::parse_case(text, {}, name);
   if (c.rotors.empty() && !c.dust)
     throw dustwake::CaseError(name + ": the case has no [[rotor]] and no [dust]: nothing to simulate");
-  const ThreadScope threads(c.run.threads);
   auto s = std::make_unique<dw_sim>();
   s->case_text = std::move(text);
   s->case_name = std::move(name);
@@ -315,8 +165,11 @@ void check_hubs_above_ground(const dw_sim& s, long steps) {
 // that says which build and case it belongs to, the held collectives and the requested time,
 // then the engine's own states. Format 2 adds the dust's velocity grid (dust.velocity_grid)
 // after the dust; format 3 the wake integrator's step control (its last accepted error);
-// format 4 the seal, for states and checkpoint files alike.
-constexpr std::uint32_t kStateFormat = 4;
+// format 4 the seal, for states and checkpoint files alike; format 5 the rotors' cyclic pitch
+// and their hub force and moment vectors, the wind (dw_sim_set_wind()) and the loads' time
+// (dw_sim_loads_time()) in the simulation's state; format 6 drops the dust's random engines
+// (its draws are keyed by seed, ids and step).
+constexpr std::uint32_t kStateFormat = 6;
 constexpr std::uint32_t kByteOrderMark = 0x01020304u;
 
 std::uint64_t fingerprint(const std::string& text) {  // FNV-1a, 64 bit
@@ -399,6 +252,7 @@ void load_parts(dw_sim& s, const StateParts& p, const std::string& what) {
     throw;
   }
   s.requested_s = p.requested_s;
+  s.records.clear();  // they were the last step's of another state
 }
 
 void load_state_bytes(dw_sim& s, const std::string& bytes) {
@@ -409,6 +263,7 @@ void load_state_bytes(dw_sim& s, const std::string& bytes) {
 // One internal step (dustwake::Engine::step), then the callback for each kind of event it made.
 // Returns false when a callback asked to stop.
 bool internal_step(dw_sim& s) {
+  s.records.clear();  // the engine's callback adds this step's (dustwake_event_records.cpp)
   const dustwake::DustCounters happened = s.engine->step();
   if (!s.dust() || !s.event_fn || s.event_mask == 0) return true;
   const std::pair<dw_event_kind, long> kinds[] = {
@@ -432,7 +287,8 @@ bool internal_step(dw_sim& s) {
   return true;
 }
 
-void advance_to(dw_sim& s, double target) {
+void advance_to(dw_sim& s, double target, double max_wall_s) {
+  const auto began = std::chrono::steady_clock::now();
   require_finite(target, "t_s");
   // A target a rounding error behind (a host's k/60 against its sum of 1/60s) is "now".
   if (target < s.requested_s - kTimeSlack_s)
@@ -441,11 +297,11 @@ void advance_to(dw_sim& s, double target) {
   target = std::max(target, s.requested_s);
   const long steps = steps_until(s.sim(), target);
   check_hubs_above_ground(s, steps);
+  s.records.clear();  // those of this call's last internal step, none if it takes none
   if (steps == 0) {
     s.requested_s = target;
     return;
   }
-  const ThreadScope threads(s.held().run.threads);
   // To undo the call if a step fails (saving disturbs nothing: the frame loop steps on alike).
   const std::string before = state_bytes(s);
   const double step_start = s.sim().time();
@@ -461,9 +317,17 @@ void advance_to(dw_sim& s, double target) {
     }
     return failed_at;
   };
+  // Out of time: a budget spent before a step (never before the first) leaves the rest owed.
+  const auto out_of_time = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count() >=
+           max_wall_s;
+  };
   bool stopped = false;
   try {
-    for (long k = 0; k < steps && !stopped; ++k) stopped = !internal_step(s);
+    for (long k = 0; k < steps && !stopped; ++k) {
+      if (k > 0 && out_of_time()) break;
+      stopped = !internal_step(s);
+    }
   } catch (const std::bad_alloc&) {
     const double failed_at = undo();
     fail(DW_ERR_MEMORY, "out of memory in the internal step from t = " + number(failed_at) +
@@ -497,7 +361,41 @@ double volume_above_ground(double r, double h) {
   return whole - kPi * cap * cap * (3.0 * r - cap) / 3.0;
 }
 
-}  // namespace
+int cluster_state(ClusterState state) {
+  switch (state) {
+    case ClusterState::bed: return DW_CLUSTER_BED;
+    case ClusterState::boundary_layer: return DW_CLUSTER_BOUNDARY_LAYER;
+    case ClusterState::airborne: return DW_CLUSTER_AIRBORNE;
+    case ClusterState::deposited: return DW_CLUSTER_DEPOSITED;
+  }
+  return DW_CLUSTER_BED;
+}
+
+void export_clusters(const dustwake::ClusterStore& c, const std::vector<std::size_t>& slots,
+                     const ClusterArrays& out) {
+  auto put = [&slots](double* to, const std::vector<double>& from) {
+    if (!to) return;
+    for (std::size_t k = 0; k < slots.size(); ++k) to[k] = from[slots[k]];
+  };
+  put(out.x, c.x);
+  put(out.y, c.y);
+  put(out.z, c.z);
+  put(out.u, c.vx);
+  put(out.v, c.vy);
+  put(out.w, c.vz);
+  put(out.diameter, c.diameter);
+  put(out.weight, c.weight);
+  if (out.state)
+    for (std::size_t k = 0; k < slots.size(); ++k) out.state[k] = cluster_state(c.state[slots[k]]);
+}
+
+}  // namespace dustwake::capi
+
+using namespace dustwake::capi;
+using dustwake::Case;
+using dustwake::ClusterState;
+using dustwake::DustCloud;
+using dustwake::Simulation;
 
 extern "C" {
 
@@ -695,7 +593,6 @@ dw_status dw_sim_velocity(const dw_sim* sim, size_t n, const double* xyz, double
       if (!std::isfinite(xyz[i]))
         fail(DW_ERR_ARGUMENT, "xyz[" + std::to_string(i) + "] = " + number(xyz[i]) + " is not finite");
     if (n == 0) return;
-    const ThreadScope threads(sim->held().run.threads);
     sim->sim().velocity(xyz, n, uvw);
   });
 }
@@ -717,26 +614,9 @@ dw_status dw_sim_export_clusters(const dw_sim* sim, size_t capacity, double* x, 
     if (capacity < n)
       fail(DW_ERR_ARGUMENT, "capacity = " + std::to_string(capacity) + " is smaller than the " +
                                 std::to_string(n) + " clusters (dw_sim_cluster_count); nothing written");
-    auto put = [n](double* out, const std::vector<double>& from) {
-      if (out) std::copy(from.begin(), from.begin() + long(n), out);
-    };
-    put(x, c.x);
-    put(y, c.y);
-    put(z, c.z);
-    put(u, c.vx);
-    put(v, c.vy);
-    put(w, c.vz);
-    put(diameter, c.diameter);
-    put(weight, c.weight);
-    if (state)
-      for (std::size_t i = 0; i < n; ++i) {
-        switch (c.state[i]) {
-          case ClusterState::bed: state[i] = DW_CLUSTER_BED; break;
-          case ClusterState::boundary_layer: state[i] = DW_CLUSTER_BOUNDARY_LAYER; break;
-          case ClusterState::airborne: state[i] = DW_CLUSTER_AIRBORNE; break;
-          case ClusterState::deposited: state[i] = DW_CLUSTER_DEPOSITED; break;
-        }
-      }
+    std::vector<std::size_t> all(n);
+    for (std::size_t i = 0; i < n; ++i) all[i] = i;
+    export_clusters(c, all, {x, y, z, u, v, w, diameter, weight, state});
   });
 }
 
@@ -758,16 +638,8 @@ dw_status dw_sim_ledger(const dw_sim* sim, double* initial_kg, double* resting_k
 dw_status dw_sim_event_count(const dw_sim* sim, int kind, int64_t* count) {
   return guard(sim, "dw_sim_event_count", Access::read, [&] {
     require_pointer(count, "count");
-    static const std::pair<int, dustwake::EventKind> kinds[] = {
-        {DW_EVENT_ENTRAINMENT, dustwake::EventKind::entrainment},
-        {DW_EVENT_DEPOSITION, dustwake::EventKind::deposition},
-        {DW_EVENT_EXIT, dustwake::EventKind::exit},
-        {DW_EVENT_IMPACT, dustwake::EventKind::impact},
-        {DW_EVENT_REBOUND, dustwake::EventKind::rebound},
-        {DW_EVENT_EJECTION, dustwake::EventKind::ejection},
-        {DW_EVENT_MERGE, dustwake::EventKind::merge}};
-    for (const auto& [bit, k] : kinds)
-      if (kind == bit) {
+    for (const auto& [bit, k] : kApiEventKinds)
+      if (kind == int(bit)) {
         *count = sim->dust() ? sim->dust()->counters().count(k) : 0;
         return;
       }

@@ -1,19 +1,32 @@
-! dustwake: the Fortran 2003 binding of dustwake's C API (capi/dustwake.h).
+! dustwake: the Fortran binding of dustwake's C API (capi/dustwake.h).
 !
 ! One interface per C function, bound by name with iso_c_binding (no name-mangled symbols), so
 ! the meaning, units and statuses of every argument are those of dustwake.h. Compile this file
-! with your own compiler and link libdustwake_c.
+! with your own compiler and link libdustwake_c. It is Fortran 2003 but for one feature of
+! Fortran 2018 (TS 29113): optional dummy arguments of bind(c) interfaces (gfortran:
+! -std=f2018 or no -std; an older -std refuses them).
 !   - the handle is a type(c_ptr); statuses are integer(c_int) and compare with the DW_*
 !     parameters below; rotor indices are 0-based, as in C;
 !   - points are real(c_double) arrays of 3*n values (x1, y1, z1, x2, ...): a (3, n) array
 !     passes as it is;
+!   - outputs that dustwake.h says may be NULL are optional arguments: leave one out (by
+!     keyword for the later ones, e.g. dw_sim_line_of_sight(..., transmittance=t) or
+!     dw_sim_hub_attitude(sim, 0_c_size_t, shaft_axis=axis)) and the library gets NULL;
 !   - strings: the wrappers dw_sim_create_from_string_f and dw_sim_create_from_file_f take a
 !     character(len=*) (its length is explicit; trailing blanks of a file name are dropped) and
 !     dw_last_error_f returns the message as a character(len=:), allocatable;
-!   - dw_sim_export_clusters takes type(c_ptr) arrays so that any may be c_null_ptr: pass
-!     c_loc(x) of a real(c_double), target array (or an integer(c_int) array for state);
-!   - callbacks: a bind(c) function matching dw_event_fn, passed with c_funloc; it must be a
-!     module (or external) procedure, not an internal one (see dw_sim_set_event_callback).
+!   - dw_sim_export_clusters keeps its type(c_ptr) arrays (any may be c_null_ptr: pass
+!     c_loc(x) of a real(c_double), target array, or of an integer(c_int) array for state),
+!     as callers already use it; dw_sim_export_clusters_f takes the arrays themselves as
+!     optional arguments instead;
+!   - event records: type(dw_event_record) below is dustwake.h's struct dw_event_record;
+!     dw_sim_event_records' `first` counts from 0, as in C;
+!   - callbacks: a bind(c) function matching dw_event_fn, passed with c_funloc. It must be a
+!     module procedure (or an external one), never an internal one (after a program's or a
+!     procedure's `contains`): the library keeps its address and calls it from later steps,
+!     when an internal procedure's address (a trampoline on the stack, for access to its
+!     host's variables) is no longer valid. See dw_sim_set_event_callback below and
+!     examples/fortran_coupling.
 module dustwake
   use, intrinsic :: iso_c_binding
   implicit none
@@ -31,6 +44,19 @@ module dustwake
   integer(c_int), parameter :: DW_EVENT_ENTRAINMENT = 1, DW_EVENT_DEPOSITION = 2, &
                                DW_EVENT_EXIT = 4, DW_EVENT_IMPACT = 8, DW_EVENT_REBOUND = 16, &
                                DW_EVENT_EJECTION = 32, DW_EVENT_MERGE = 64, DW_EVENT_ALL = 127
+  ! dw_frame and dw_loads_average (dw_sim_rotor_hub_loads)
+  integer(c_int), parameter :: DW_FRAME_WORLD = 0, DW_FRAME_HUB = 1, &
+                               DW_LOADS_INSTANT = 0, DW_LOADS_REVOLUTION_MEAN = 1
+
+  ! dw_event_record (dustwake.h, Event records): one event; ids that do not apply are -1
+  type, bind(c) :: dw_event_record
+    integer(c_int) :: kind                          ! one DW_EVENT_* bit
+    integer(c_int64_t) :: cluster_id, other_id
+    real(c_double) :: time_s                        ! s
+    real(c_double) :: position_m(3), velocity_mps(3)  ! m, m/s
+    real(c_double) :: weight, mass_kg               ! grains, kg
+    real(c_double) :: ejected_grains, crater_volume_m3  ! N_B, m^3 (impacts)
+  end type
 
   interface
     integer(c_int) function dw_version_number() bind(c, name="dw_version_number")
@@ -114,6 +140,31 @@ module dustwake
       real(c_double), intent(out) :: thrust_N, torque_Nm, power_W, CT
     end function
 
+    integer(c_int) function dw_sim_rotor_hub_loads(sim, rotor, frame, average, force_N, &
+                                                   moment_Nm) bind(c, name="dw_sim_rotor_hub_loads")
+      import :: c_int, c_ptr, c_size_t, c_double
+      type(c_ptr), value :: sim
+      integer(c_size_t), value :: rotor
+      integer(c_int), value :: frame, average  ! DW_FRAME_*, DW_LOADS_*
+      real(c_double), dimension(3), intent(out) :: force_N, moment_Nm  ! N, N m
+    end function
+
+    integer(c_int) function dw_sim_set_cyclic(sim, rotor, cyclic_1c_deg, cyclic_1s_deg) &
+        bind(c, name="dw_sim_set_cyclic")
+      import :: c_int, c_ptr, c_size_t, c_double
+      type(c_ptr), value :: sim
+      integer(c_size_t), value :: rotor
+      real(c_double), value :: cyclic_1c_deg, cyclic_1s_deg
+    end function
+
+    integer(c_int) function dw_sim_cyclic(sim, rotor, cyclic_1c_deg, cyclic_1s_deg) &
+        bind(c, name="dw_sim_cyclic")
+      import :: c_int, c_ptr, c_size_t, c_double
+      type(c_ptr), value :: sim
+      integer(c_size_t), value :: rotor
+      real(c_double), intent(out) :: cyclic_1c_deg, cyclic_1s_deg
+    end function
+
     integer(c_int) function dw_sim_set_collective(sim, rotor, collective_deg) &
         bind(c, name="dw_sim_set_collective")
       import :: c_int, c_ptr, c_size_t, c_double
@@ -160,6 +211,70 @@ module dustwake
       real(c_double), intent(out) :: rpm
     end function
 
+    ! Wind (dustwake.h)
+    integer(c_int) function dw_sim_set_wind(sim, wind_mps) bind(c, name="dw_sim_set_wind")
+      import :: c_int, c_ptr, c_double
+      type(c_ptr), value :: sim
+      real(c_double), dimension(3), intent(in) :: wind_mps
+    end function
+
+    integer(c_int) function dw_sim_wind(sim, wind_mps) bind(c, name="dw_sim_wind")
+      import :: c_int, c_ptr, c_double
+      type(c_ptr), value :: sim
+      real(c_double), dimension(3), intent(out) :: wind_mps
+    end function
+
+    ! Frames with a time budget (dustwake.h). behind_s: pass a real(c_double) (it may not
+    ! be omitted from Fortran; C's NULL is for C callers).
+    integer(c_int) function dw_sim_step_budget(sim, dt_s, max_wall_s, behind_s) &
+        bind(c, name="dw_sim_step_budget")
+      import :: c_int, c_ptr, c_double
+      type(c_ptr), value :: sim
+      real(c_double), value :: dt_s, max_wall_s
+      real(c_double), intent(out) :: behind_s
+    end function
+
+    integer(c_int) function dw_sim_behind(sim, behind_s) bind(c, name="dw_sim_behind")
+      import :: c_int, c_ptr, c_double
+      type(c_ptr), value :: sim
+      real(c_double), intent(out) :: behind_s
+    end function
+
+    ! Queries for a host (dustwake.h). dw_sim_export_moving_clusters takes type(c_ptr) arrays
+    ! as dw_sim_export_clusters does.
+    integer(c_int) function dw_sim_rotor_geometry(sim, rotor, radius_m, blades, chord_m, hub_m, &
+                                                  rpm, collective_deg) &
+        bind(c, name="dw_sim_rotor_geometry")
+      import :: c_int, c_ptr, c_size_t, c_double
+      type(c_ptr), value :: sim
+      integer(c_size_t), value :: rotor
+      real(c_double), intent(out) :: radius_m, chord_m, rpm, collective_deg
+      integer(c_int), intent(out) :: blades
+      real(c_double), dimension(3), intent(out) :: hub_m
+    end function
+
+    integer(c_int) function dw_sim_moving_cluster_count(sim, count) &
+        bind(c, name="dw_sim_moving_cluster_count")
+      import :: c_int, c_ptr, c_size_t
+      type(c_ptr), value :: sim
+      integer(c_size_t), intent(out) :: count
+    end function
+
+    integer(c_int) function dw_sim_export_moving_clusters(sim, capacity, x, y, z, u, v, w, &
+                                                          diameter, weight, state) &
+        bind(c, name="dw_sim_export_moving_clusters")
+      import :: c_int, c_ptr, c_size_t
+      type(c_ptr), value :: sim
+      integer(c_size_t), value :: capacity
+      type(c_ptr), value :: x, y, z, u, v, w, diameter, weight, state
+    end function
+
+    integer(c_int) function dw_sim_loads_time(sim, t_s) bind(c, name="dw_sim_loads_time")
+      import :: c_int, c_ptr, c_double
+      type(c_ptr), value :: sim
+      real(c_double), intent(out) :: t_s
+    end function
+
     integer(c_int) function dw_sim_velocity(sim, n, xyz, uvw) bind(c, name="dw_sim_velocity")
       import :: c_int, c_ptr, c_size_t, c_double
       type(c_ptr), value :: sim
@@ -199,7 +314,7 @@ module dustwake
       integer(c_size_t), value :: n
       real(c_double), intent(in) :: directions(3, *)
       real(c_double), value :: range_m
-      real(c_double), intent(out) :: optical_depth(*), transmittance(*)
+      real(c_double), intent(out), optional :: optical_depth(*), transmittance(*)  ! n each
     end function
 
     integer(c_int) function dw_sim_event_count(sim, kind, count) &
@@ -258,8 +373,8 @@ module dustwake
       import :: c_int, c_ptr, c_size_t, c_double
       type(c_ptr), value :: sim
       integer(c_size_t), value :: rotor
-      real(c_double), dimension(3), intent(out) :: roll_pitch_yaw_deg, angular_velocity_rad_s, &
-                                                   shaft_axis
+      real(c_double), dimension(3), intent(out), optional :: roll_pitch_yaw_deg, &
+                                                             angular_velocity_rad_s, shaft_axis
     end function
 
     ! State: checkpoints and roll-back (dustwake.h). buffer: c_loc of an integer(c_int8_t)
@@ -296,6 +411,31 @@ module dustwake
       import :: c_int, c_ptr, c_char
       character(kind=c_char), dimension(*), intent(in) :: path  ! NUL-terminated
       type(c_ptr), intent(out) :: sim
+    end function
+
+    ! Event records (dustwake.h): the last internal step's events, one record each.
+    integer(c_int) function dw_sim_set_event_records(sim, mask) &
+        bind(c, name="dw_sim_set_event_records")
+      import :: c_int, c_ptr
+      type(c_ptr), value :: sim
+      integer(c_int), value :: mask  ! unsigned in C; the bits are < 8
+    end function
+
+    integer(c_int) function dw_sim_event_record_count(sim, count) &
+        bind(c, name="dw_sim_event_record_count")
+      import :: c_int, c_ptr, c_size_t
+      type(c_ptr), value :: sim
+      integer(c_size_t), intent(out) :: count
+    end function
+
+    ! Copies records first .. first + written - 1 (from 0) into out(1 .. written).
+    integer(c_int) function dw_sim_event_records(sim, first, capacity, out, written) &
+        bind(c, name="dw_sim_event_records")
+      import :: c_int, c_ptr, c_size_t, dw_event_record
+      type(c_ptr), value :: sim
+      integer(c_size_t), value :: first, capacity
+      type(dw_event_record), intent(out), optional :: out(*)  ! capacity; absent if 0
+      integer(c_size_t), intent(out) :: written
     end function
   end interface
 
@@ -349,6 +489,32 @@ contains
     character(len=*), intent(in) :: path
     type(c_ptr), intent(out) :: sim
     status = dw_sim_create_from_checkpoint(trim(path) // c_null_char, sim)
+  end function
+
+  !> dw_sim_export_clusters with the arrays themselves, each optional (left out: not copied).
+  !> Each given array has at least capacity elements.
+  integer(c_int) function dw_sim_export_clusters_f(sim, capacity, x, y, z, u, v, w, diameter, &
+                                                   weight, state) result(status)
+    type(c_ptr), intent(in) :: sim
+    integer(c_size_t), intent(in) :: capacity
+    real(c_double), dimension(capacity), intent(inout), optional, target :: x, y, z, u, v, w, &
+                                                                           diameter, weight
+    integer(c_int), dimension(capacity), intent(inout), optional, target :: state
+    type(c_ptr) :: p(9)
+    p = c_null_ptr
+    if (capacity > 0) then
+      if (present(x)) p(1) = c_loc(x)
+      if (present(y)) p(2) = c_loc(y)
+      if (present(z)) p(3) = c_loc(z)
+      if (present(u)) p(4) = c_loc(u)
+      if (present(v)) p(5) = c_loc(v)
+      if (present(w)) p(6) = c_loc(w)
+      if (present(diameter)) p(7) = c_loc(diameter)
+      if (present(weight)) p(8) = c_loc(weight)
+      if (present(state)) p(9) = c_loc(state)
+    end if
+    status = dw_sim_export_clusters(sim, capacity, p(1), p(2), p(3), p(4), p(5), p(6), p(7), &
+                                    p(8), p(9))
   end function
 
   !> dw_last_error as a Fortran string (sim may be c_null_ptr: the thread's last message).

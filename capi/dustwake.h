@@ -18,7 +18,7 @@
  * Threads: a handle may be used by one thread at a time; separate handles are independent
  * and may step concurrently on different threads (each owns all of its state, its SUNDIALS
  * context included). A step runs OpenMP loops with `run.threads` threads (0: the calling
- * thread's OpenMP setting); the host's own OpenMP setting is restored on return.
+ * thread's OpenMP setting), each loop's own count: the host's OpenMP setting is never changed.
  *
  * Ownership: the library owns the handle (free it with dw_sim_destroy()) and every string it
  * returns; the caller owns every array it passes in, which the library reads or writes only
@@ -57,8 +57,8 @@ extern "C" {
 
 #define DW_STATUS_ENUM_ENTRY_(name, value, message) name = value,
 /**
- * What a call did. DW_DISCARD (> 0, not an error) is returned by dw_sim_step() and
- * dw_sim_advance_to() when an internal step failed numerically and the whole call was undone
+ * What a call did. DW_DISCARD (> 0, not an error) is returned by dw_sim_step(),
+ * dw_sim_step_budget() and dw_sim_advance_to() when an internal step failed numerically and the whole call was undone
  * (see dw_sim_advance_to()): the caller may retry with a smaller dt or changed controls.
  */
 typedef enum dw_status { DW_STATUS_LIST(DW_STATUS_ENUM_ENTRY_) } dw_status;
@@ -99,7 +99,8 @@ typedef struct dw_sim dw_sim;
  *         the step are not delivered; dw_sim_event_counts() still has them) and the call that
  *         stepped returns DW_ERR_STOPPED_BY_CALLBACK.
  * A callback may call the query functions on the handle (times, loads, velocity, clusters,
- * ledger, counts); a call that would change it returns DW_ERR_STATE.
+ * ledger, counts, event records: there, those of this step); a call that would change it
+ * returns DW_ERR_STATE.
  */
 typedef int (*dw_event_fn)(int kind, int64_t count, double time_s, void* user_data);
 
@@ -158,13 +159,18 @@ DW_API dw_status dw_sim_destroy(dw_sim* sim);
  * The wake is advanced only in whole internal steps of length dw_sim_internal_step() (the
  * emission step: `wake.azimuth_step_deg` of rotation of the fastest rotor; 5.9 ms for the
  * Bo105 at 424 rpm and 15 deg). The handle keeps two clocks: the *requested time*, the
- * caller's clock, which dw_sim_step() and dw_sim_advance_to() set; and the *simulated time*
- * dw_sim_time(), a whole number of internal steps, where the state is. An advance to a
- * target T takes internal steps while the next one ends at or before T + 1e-9 s, so
+ * caller's clock, which dw_sim_step(), dw_sim_advance_to() and dw_sim_step_budget() set;
+ * and the *simulated time* dw_sim_time(), a whole number of internal steps, where the state
+ * is. An advance to a target T takes internal steps while the next one ends at or before
+ * T + 1e-9 s, so after dw_sim_step() and dw_sim_advance_to()
  *   dw_sim_time() <= requested time < dw_sim_time() + dw_sim_internal_step() + 1e-9 s,
  * and the remainder is carried into the next call: 60 Hz frames of 16.7 ms take 2 or 3 steps
- * of 5.9 ms each, and never drift from the caller's clock. Dust moves in each internal step
- * in the air velocity at its start (one-way coupling: dust does not change the wake).
+ * of 5.9 ms each, and never drift from the caller's clock. With a time budget
+ * (dw_sim_step_budget()) a call may stop before T, so the simulated time may lag the
+ * requested time by more than one internal step (dw_sim_behind()); what holds always is
+ *   dw_sim_time() <= requested time (+ 1e-9 s),
+ * and the next call takes the steps still owed first. Dust moves in each internal step in
+ * the air velocity at its start (one-way coupling: dust does not change the wake).
  */
 /**@{*/
 
@@ -212,7 +218,7 @@ DW_API dw_status dw_sim_internal_step(const dw_sim* sim, double* dt_s);
 DW_API dw_status dw_sim_rotor_count(const dw_sim* sim, size_t* count);
 /**
  * The loads of one rotor from the lifting-line solution of the last internal step (solved at
- * that step's start, dw_sim_time() - dw_sim_internal_step()): instantaneous, not averaged.
+ * that step's start, dw_sim_loads_time()): instantaneous, not averaged.
  * @param[out] thrust_N   along the shaft axis (dw_sim_hub_attitude()'s `shaft_axis`: +z for a
  *                        level hub), N
  * @param[out] torque_Nm  shaft torque, N m
@@ -275,6 +281,156 @@ DW_API dw_status dw_sim_hub_attitude(const dw_sim* sim, size_t rotor,
 DW_API dw_status dw_sim_set_rpm(dw_sim* sim, size_t rotor, double rpm);
 /** A rotor's speed, rpm. */
 DW_API dw_status dw_sim_rpm(const dw_sim* sim, size_t rotor, double* rpm);
+/**
+ * Holds a rotor's cyclic pitch from the next internal step on: the blade pitch is
+ * theta = theta_0 + theta_1c cos psi + theta_1s sin psi (plus the twist), psi the blade's
+ * azimuth measured in the hub frame from over the tail (-x) in the rotor's sense of rotation,
+ * so psi = 90 deg is the advancing side in forward flight along +x. The blades are rigid (no
+ * flapping or lag): the pitch changes the lift at once, and a cyclic gives a hub moment in
+ * phase with it (theta_1c > 0, more lift over the tail: a nose-down pitch moment, +y in the
+ * hub frame; theta_1s > 0 for a "ccw" rotor, more lift on the right: a moment rolling left
+ * side down, -x). The case keys are rotor.N.cyclic_1c_deg and rotor.N.cyclic_1s_deg.
+ * @param cyclic_1c_deg  theta_1c, [-20, 20] deg
+ * @param cyclic_1s_deg  theta_1s, [-20, 20] deg
+ * @return DW_ERR_ARGUMENT for a non-finite or out-of-range angle (nothing changes).
+ */
+DW_API dw_status dw_sim_set_cyclic(dw_sim* sim, size_t rotor, double cyclic_1c_deg,
+                                   double cyclic_1s_deg);
+/** The cyclic pitch the next internal step uses, deg (after creation: the case's). */
+DW_API dw_status dw_sim_cyclic(const dw_sim* sim, size_t rotor, double* cyclic_1c_deg,
+                               double* cyclic_1s_deg);
+
+/** The frame of dw_sim_rotor_hub_loads()'s vectors. */
+typedef enum dw_frame {
+  DW_FRAME_WORLD = 0, /**< the case frame: x forward, y left, z up (the ground's normal) */
+  DW_FRAME_HUB = 1    /**< the hub frame: x, y in the disk plane, z the shaft axis */
+} dw_frame;
+
+/** Which loads dw_sim_rotor_hub_loads() gives. */
+typedef enum dw_loads_average {
+  DW_LOADS_INSTANT = 0,         /**< the last internal step's (as dw_sim_rotor_loads()) */
+  DW_LOADS_REVOLUTION_MEAN = 1  /**< the mean over the last completed turn of rotor 0 */
+} dw_loads_average;
+
+/**
+ * The full hub loads of one rotor: the resultant of the blades' aerodynamic section forces
+ * (lift and drag of every lifting-line panel) and its moment about the hub. In the hub frame
+ * the components are the H force (x), the Y force (y) and the thrust (z, as
+ * dw_sim_rotor_loads()); the roll (x) and pitch (y) moments and the yaw moment about the
+ * shaft, which is -torque for a "ccw" rotor and +torque for a "cw" one (the air resists the
+ * rotation). Instantaneous loads are those of the lifting line solved at the start of the
+ * last internal step (dw_sim_time() - dw_sim_internal_step()); the blades' weight and
+ * inertia are not included.
+ * @param frame    a ::dw_frame
+ * @param average  a ::dw_loads_average
+ * @param[out] force_N    3 doubles, N
+ * @param[out] moment_Nm  3 doubles, N m, about the hub
+ * @return DW_OK; DW_ERR_NULL; DW_ERR_ARGUMENT (rotor, frame or average out of range);
+ *         DW_ERR_STATE before the first internal step (DW_LOADS_INSTANT) or before the first
+ *         completed revolution (DW_LOADS_REVOLUTION_MEAN).
+ */
+DW_API dw_status dw_sim_rotor_hub_loads(const dw_sim* sim, size_t rotor, int frame, int average,
+                                        double force_N[3], double moment_Nm[3]);
+/**@}*/
+
+/* ---------------------------------------------------------------------------------------- */
+/** @name Wind
+ * The uniform wind of the case (`air.wind_mps`), changed at run time: it carries the wake's
+ * free markers and its far wake, the blades' sections see it, dw_sim_velocity() adds it and
+ * the dust moves in it (with `dust.velocity_grid`, the grid is sampled anew at the next dust
+ * step after a change). It is part of the state (dw_sim_get_state()).
+ */
+/**@{*/
+
+/**
+ * Sets the wind, m/s (each component finite and |.| <= 100, the range of `air.wind_mps`),
+ * from the next internal step on: the steps a later call takes, those that catch up a lag
+ * behind the requested time (dw_sim_step_budget()) included. Setting the wind the handle
+ * has changes nothing.
+ * @return DW_OK; DW_ERR_NULL; DW_ERR_ARGUMENT (a component not finite or out of range: the
+ *         message names it; nothing changed); DW_ERR_STATE (from a callback).
+ */
+DW_API dw_status dw_sim_set_wind(dw_sim* sim, const double wind_mps[3]);
+/** The wind the next internal step uses, m/s (after creation: the case's `air.wind_mps`). */
+DW_API dw_status dw_sim_wind(const dw_sim* sim, double wind_mps[3]);
+/**@}*/
+
+/* ---------------------------------------------------------------------------------------- */
+/** @name Frames with a time budget
+ * For a frame loop that must not stall: a step that gives up when its wall time runs out and
+ * lets the simulated time fall behind the requested time, to catch up in later calls.
+ */
+/**@{*/
+
+/**
+ * Advances the requested time by dt_s (> 0, finite, s) as dw_sim_step() does, but takes the
+ * internal steps it owes (to that requested time, a lag from earlier calls included) only
+ * while the wall time since the call began (a steady clock) is below `max_wall_s` (>= 0,
+ * finite, s), and always at least one when one is due, so that every frame makes progress.
+ * It then returns DW_OK with the requested time advanced in full and dw_sim_time() where
+ * the steps got: the lag, requested time - dw_sim_time(), may exceed one internal step. The
+ * next call (dw_sim_step_budget(), dw_sim_step() or dw_sim_advance_to()) takes the steps
+ * still owed first. The steps are those dw_sim_step() would take, one by one: a budgeted
+ * run that has caught up is, bit for bit, the run without a budget. The budget is checked
+ * between internal steps, so a call takes up to one internal step's time past it.
+ * The checks before stepping (the hubs above the ground), the callbacks and the failures
+ * (DW_DISCARD undoes the whole call, both clocks included) are those of
+ * dw_sim_advance_to(), for the steps the call takes.
+ * @param max_wall_s  the wall time the call may start internal steps in, s; 0: one step
+ * @param[out] behind_s  the lag after the call, s, >= 0 (may be NULL; written on DW_OK only)
+ * @return as dw_sim_advance_to(); DW_ERR_ARGUMENT also for a bad dt_s or max_wall_s.
+ */
+DW_API dw_status dw_sim_step_budget(dw_sim* sim, double dt_s, double max_wall_s,
+                                    double* behind_s);
+/**
+ * How far the simulated time is behind the requested time, s: requested time -
+ * dw_sim_time(), >= 0 (0 up to rounding when the last step ended within 1e-9 s past the
+ * requested time). Below dw_sim_internal_step() without a budget; more only after
+ * dw_sim_step_budget() stopped early.
+ */
+DW_API dw_status dw_sim_behind(const dw_sim* sim, double* behind_s);
+/**@}*/
+
+/* ---------------------------------------------------------------------------------------- */
+/** @name Queries for a host
+ * What a host's display or coupling needs besides the loads: a rotor's geometry and
+ * controls, the dust in motion, and the time the loads belong to.
+ */
+/**@{*/
+
+/**
+ * A rotor's geometry and controls: the case's `radius_m`, `blades`, `chord_m`, the hub at
+ * the requested time (m, as dw_sim_hub_motion()), the speed (rpm, as dw_sim_rpm()) and the
+ * collective the next internal step uses (deg, as dw_sim_collective()). Any output may be
+ * NULL to skip it.
+ * @return DW_OK; DW_ERR_NULL (sim); DW_ERR_ARGUMENT (rotor out of range).
+ */
+DW_API dw_status dw_sim_rotor_geometry(const dw_sim* sim, size_t rotor, double* radius_m,
+                                       int* blades, double* chord_m, double hub_m[3],
+                                       double* rpm, double* collective_deg);
+/**
+ * The number of moving dust clusters: those in DW_CLUSTER_BOUNDARY_LAYER or
+ * DW_CLUSTER_AIRBORNE state (the ones whose mass dw_sim_ledger() calls mobilised).
+ */
+DW_API dw_status dw_sim_moving_cluster_count(const dw_sim* sim, size_t* count);
+/**
+ * As dw_sim_export_clusters(), but only the moving clusters (DW_CLUSTER_BOUNDARY_LAYER and
+ * DW_CLUSTER_AIRBORNE), in slot order: the full export with the resting ones left out. Any
+ * array may be NULL to skip it.
+ * @param capacity  length of each array given; if smaller than dw_sim_moving_cluster_count(),
+ *                  DW_ERR_ARGUMENT and nothing is written
+ */
+DW_API dw_status dw_sim_export_moving_clusters(const dw_sim* sim, size_t capacity, double* x,
+                                               double* y, double* z, double* u, double* v,
+                                               double* w, double* diameter, double* weight,
+                                               int* state);
+/**
+ * The time the loads of dw_sim_rotor_loads() belong to, s: the start of the last internal
+ * step, where the lifting line was solved. It is dw_sim_time() - dw_sim_internal_step()
+ * unless dw_sim_set_rpm() changed the internal step since.
+ * @return DW_OK; DW_ERR_NULL; DW_ERR_STATE before the first internal step (no loads yet).
+ */
+DW_API dw_status dw_sim_loads_time(const dw_sim* sim, double* t_s);
 /**@}*/
 
 /* ---------------------------------------------------------------------------------------- */
@@ -367,7 +523,8 @@ DW_API dw_status dw_sim_line_of_sight(const dw_sim* sim, const double* eye_m, si
 /**
  * Registers `fn` for the event kinds in `mask` (bits of ::dw_event_kind, DW_EVENT_ALL for
  * every kind), replacing any earlier callback; fn == NULL (or mask == 0) removes it. The
- * events are counted per internal step (see ::dw_event_fn), not one call per cluster.
+ * events are counted per internal step (see ::dw_event_fn), not one call per cluster; each
+ * event's detail is in its record (Event records, below).
  * @return DW_ERR_ARGUMENT for bits outside DW_EVENT_ALL.
  */
 DW_API dw_status dw_sim_set_event_callback(dw_sim* sim, unsigned mask, dw_event_fn fn,
@@ -375,9 +532,97 @@ DW_API dw_status dw_sim_set_event_callback(dw_sim* sim, unsigned mask, dw_event_
 /**@}*/
 
 /* ---------------------------------------------------------------------------------------- */
+/** @name Event records
+ * Each event of the dust, one record each, as `dustwake run` writes them to events.csv
+ * (docs/outputs.md): what happened, to which cluster, when, where, at what speed, and with
+ * bombardment the crater and the ejecta. They are made only for the kinds switched on with
+ * dw_sim_set_event_records() (none by default, and then the engine makes none: a host that
+ * does not use them pays nothing); making them changes nothing in the simulation (loads,
+ * clusters, counts and states are bit for bit those of a handle without them).
+ *
+ * The records held are those of the *last internal step* of the last dw_sim_step() or
+ * dw_sim_advance_to() call, in time order (then in the order they happened): none if that
+ * call took no internal step (or failed, or was undone with DW_DISCARD); inside an event
+ * callback, those of the step whose counts the callback is being given. So a host that wants
+ * the records of every internal step (a 60 Hz frame takes 2 or 3) reads them from an event
+ * callback: in the callback for kind K, the records of kind K are exactly that step's (see
+ * ::dw_event_record for merge), and each record is seen once. Per internal step and kind
+ * switched on, the number of records equals the count ::dw_event_fn is given (for merge: the
+ * sum of their `other_id`). Memory: one step's events, no more (there is no other cap).
+ * dw_sim_set_state(), dw_sim_set_event_records() and a discarded call empty them. Neither
+ * they nor the switch are part of the state: dw_sim_set_state() keeps this handle's switch,
+ * and a handle from dw_sim_create_from_checkpoint() starts with them off.
+ */
+/**@{*/
+
+/**
+ * One event (a row of events.csv). Fields that do not apply to a kind are 0 (ids: -1).
+ */
+typedef struct dw_event_record {
+  /** One ::dw_event_kind bit. */
+  int kind;
+  /** The cluster it happened to (ejection: the new cluster of ejecta; entrainment, impact,
+   *  rebound, deposition, exit: the cluster that lifted off, reached the ground, left it,
+   *  came to rest, left the domain), as in events.csv; -1 for merge (no one cluster). */
+  int64_t cluster_id;
+  /** ejection: the impacting cluster's id; merge: the number of groups merged (the
+   *  callback's count for merge is their sum); -1 for the other kinds (events.csv: 0). */
+  int64_t other_id;
+  /** When it happened, s: entrainment at the step's start, impact, rebound, ejection and
+   *  deposition at the time the path reached the ground inside the step, exit and merge at
+   *  the step's end. */
+  double time_s;
+  /** Where the cluster was then, m (exit: outside the domain, at the step's end; 0 for
+   *  merge). */
+  double position_m[3];
+  /** The cluster's velocity then, m/s: impact: before it; rebound and ejection: leaving the
+   *  ground; deposition: 0 (at rest); 0 for merge. */
+  double velocity_mps[3];
+  /** Real grains the cluster stands for (0 for a tracer); merge: the clusters removed. */
+  double weight;
+  /** weight x grain mass, kg (0 for merge). */
+  double mass_kg;
+  /** impact with [dust.bombardment]: N_B, the grains ejected per impacting grain (Eq. 19);
+   *  with dust.bombardment.splash = "energy" the impact's mean ejecta count over its
+   *  rebound's outcome; 0 otherwise. */
+  double ejected_grains;
+  /** impact with [dust.bombardment]: the crater volume per impacting grain (Eq. 18), m^3;
+   *  0 with the energy splash and otherwise. */
+  double crater_volume_m3;
+} dw_event_record;
+
+/**
+ * Switches the records on for the kinds in `mask` (bits of ::dw_event_kind, DW_EVENT_ALL for
+ * every kind; 0 switches them off, the default), from the next internal step on. The records
+ * held now are emptied. A case without [dust] has none, whatever the mask.
+ * @return DW_OK; DW_ERR_NULL; DW_ERR_ARGUMENT for bits outside DW_EVENT_ALL; DW_ERR_STATE from
+ *         inside an event callback.
+ */
+DW_API dw_status dw_sim_set_event_records(dw_sim* sim, unsigned mask);
+/**
+ * The number of records held now (see above); 0 while they are off.
+ * @return DW_OK; DW_ERR_NULL (sim or count NULL).
+ */
+DW_API dw_status dw_sim_event_record_count(const dw_sim* sim, size_t* count);
+/**
+ * Copies the records first, first + 1, ... (0-based, time order) into `out`, at most
+ * `capacity` of them, and how many it copied into `*written`: min(capacity, count - first),
+ * so a host may read them all at once or in pages. May be called from an event callback.
+ * @param first     the first record to copy, <= dw_sim_event_record_count()
+ * @param capacity  the length of `out`, in records; 0 is allowed (then `out` may be NULL)
+ * @param[out] out      capacity records (owned by the caller)
+ * @param[out] written  the number copied
+ * @return DW_OK; DW_ERR_NULL (sim or written NULL, or out NULL with capacity > 0);
+ *         DW_ERR_ARGUMENT when first > dw_sim_event_record_count() (nothing written).
+ */
+DW_API dw_status dw_sim_event_records(const dw_sim* sim, size_t first, size_t capacity,
+                                      dw_event_record* out, size_t* written);
+/**@}*/
+
+/* ---------------------------------------------------------------------------------------- */
 /** @name State: checkpoints and roll-back
  * The state is everything a step changes: the wake, the blade kinematics and controls set
- * through this API, trim and revolution averages, every dust cluster, the bed, the random
+ * through this API (the wind among them), trim and revolution averages, every dust cluster, the bed, the random
  * streams, the counters and the ledger, and both clocks. It does not include the event
  * callback (a restored handle has the callback of the handle it is restored into, or none).
  * Restoring a state and stepping on gives, bit for bit, what the saved handle gives after

@@ -14,9 +14,10 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 # is for the sanitizer build only (scripts/test_sanitizers.sh). libbenchmark-dev (Google
 # Benchmark) builds bench/, which the CTest bench_smoke (label bench) runs briefly.
 # librandom123-dev (header-only Philox) keys the dust's random draws by cluster and step.
+# nlohmann-json3-dev (header-only nlohmann::ordered_json) writes summary.json.
 packages=(build-essential cmake libeigen3-dev libsundials-dev libboost-dev doctest-dev
           libtomlplusplus-dev gfortran python3-matplotlib clang libclang-rt-14-dev
-          libomp-14-dev libbenchmark-dev librandom123-dev)
+          libomp-14-dev libbenchmark-dev librandom123-dev nlohmann-json3-dev)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -10,6 +10,7 @@ set(DUSTWAKE_CAPI_LABELS capi)
 if(DUSTWAKE_SANITIZE)
   set(DUSTWAKE_CAPI_LABELS capi sanitize)
   add_executable(dustwake_capi_tests test_main.cpp test_capi.cpp test_capi_state.cpp
+                 test_capi_hub_loads.cpp test_capi_events.cpp test_capi_frame.cpp
                  sanitizer_options.cpp)
   target_include_directories(dustwake_capi_tests PRIVATE ${PROJECT_SOURCE_DIR}/src
                              ${CMAKE_CURRENT_SOURCE_DIR})
@@ -32,7 +33,8 @@ target_include_directories(dustwake_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CM
 target_compile_options(dustwake_tests PRIVATE ${DUSTWAKE_WARNINGS})
 target_compile_definitions(dustwake_tests PRIVATE DUSTWAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # dustwake_c too: tests/test_capi.cpp checks the C API against the C++ engine.
-target_link_libraries(dustwake_tests PRIVATE dustwake dustwake_c doctest::doctest OpenMP::OpenMP_CXX)
+target_link_libraries(dustwake_tests PRIVATE dustwake dustwake_c doctest::doctest OpenMP::OpenMP_CXX
+                      nlohmann_json::nlohmann_json)
 doctest_discover_tests(dustwake_tests)
 
 # Installs this build into a temporary prefix and builds and runs a consumer project against
@@ -97,14 +99,26 @@ add_test(NAME capi_fortran_coverage
           -P ${CMAKE_CURRENT_SOURCE_DIR}/capi/check_fortran_coverage.cmake)
 set_tests_properties(capi_fortran_coverage PROPERTIES LABELS capi TIMEOUT 60)
 
+# The Fortran module's optional outputs (absent: NULL in C) and its event record type, on a
+# tiny rotor case and dust case (tests/capi/fortran_optional.f90).
+if(DUSTWAKE_HAVE_FORTRAN)
+  add_executable(fortran_optional capi/fortran_optional.f90)
+  target_link_libraries(fortran_optional PRIVATE dustwake_fortran)
+  target_compile_options(fortran_optional PRIVATE ${DUSTWAKE_FORTRAN_FLAGS})
+  add_test(NAME capi_fortran_optional COMMAND fortran_optional)
+  set_tests_properties(capi_fortran_optional PROPERTIES LABELS "${DUSTWAKE_CAPI_LABELS}"
+                       TIMEOUT 120 PASS_REGULAR_EXPRESSION "all checks passed")
+endif()
+
 # The examples, built in-tree (the install tests below build them against the installed
 # package too): the first 1.5 s of the landing approach (the hover and the start of the
 # descent) in C and Fortran, two rotor turns of the short case in C++. Any failed call (or a
-# non-finite number in the table) fails the test.
+# non-finite number in the table) fails the test. Under the sanitizers the C example takes
+# about 3 min of CPU (the trim at creation most of it), hence its 600 s limit.
 if(DUSTWAKE_BUILD_EXAMPLES)
   add_test(NAME capi_c_coupling
     COMMAND c_coupling ${PROJECT_SOURCE_DIR}/examples/landing_approach.toml 1.5)
-  set_tests_properties(capi_c_coupling PROPERTIES LABELS "${DUSTWAKE_CAPI_LABELS}" TIMEOUT 300
+  set_tests_properties(capi_c_coupling PROPERTIES LABELS "${DUSTWAKE_CAPI_LABELS}" TIMEOUT 600
                        FAIL_REGULAR_EXPRESSION "nan|NaN")
   if(DUSTWAKE_HAVE_FORTRAN)
     add_test(NAME capi_fortran_coupling

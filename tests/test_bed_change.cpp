@@ -8,6 +8,8 @@
 #include <cmath>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "dust_test_support.hpp"
 #include "dustwake/run.hpp"
 #include "io/run_writer.hpp"
@@ -114,8 +116,9 @@ TEST_CASE("bed change: a run writes bed_change.csv and the summary's extremes") 
   const std::string csv = dustwake::testing::read_all(dir.path / "bed_change.csv");
   CHECK(csv.rfind("x_m,y_m,initial_kg_per_m2,kg_per_m2,surface_change_m\n", 0) == 0);
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 16);
-  const dustwake::io::JsonValue s = dustwake::io::run_summary(c, r);
-  const std::string text = s.dump();
-  CHECK(text.find("\"bed_change\"") != std::string::npos);
-  CHECK(text.find("\"max_erosion_m\"") != std::string::npos);
+  const nlohmann::ordered_json s = dustwake::io::run_summary(c, r);
+  const nlohmann::ordered_json& summary = s.at("dust").at("bed_change");
+  CHECK(summary.at("cells_per_side") == 4);
+  CHECK(summary.at("max_erosion_m").get<double>() == erosion);
+  CHECK(summary.at("max_deposit_m").get<double>() == deposit);
 }

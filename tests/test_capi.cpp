@@ -238,6 +238,8 @@ TEST_CASE("capi: a NULL handle is an error for every entry point and destroy(NUL
   CHECK(dw_sim_hub_motion(nullptr, 0, d3, d3) == DW_ERR_NULL);
   CHECK(dw_sim_set_rpm(nullptr, 0, 400.0) == DW_ERR_NULL);
   CHECK(dw_sim_rpm(nullptr, 0, &d) == DW_ERR_NULL);
+  CHECK(dw_sim_set_cyclic(nullptr, 0, 0.0, 0.0) == DW_ERR_NULL);
+  CHECK(dw_sim_cyclic(nullptr, 0, &d, &d) == DW_ERR_NULL);
   CHECK(dw_sim_velocity(nullptr, 1, d3, d3) == DW_ERR_NULL);
   CHECK(dw_sim_cluster_count(nullptr, &n) == DW_ERR_NULL);
   CHECK(dw_sim_export_clusters(nullptr, 1, &d, &d, &d, &d, &d, &d, &d, &d, &state) == DW_ERR_NULL);

@@ -182,9 +182,9 @@ TEST_CASE("landing approach through the C API: at constant collective the thrust
                         << hold_curve << " (Eq. 1 at constant power: "
                         << cheeseman_bennett(0.5) << "), difference "
                         << 100 * (hold_gain / hold_curve - 1) << "%");
-  // 10% asserted, 5% the goal (see the top: the long-run mean is 5.5% above the curve).
+  // 10% asserted, 5% the goal (see the top: the long-run mean is 5.5% above the curve); the
+  // difference is in the message above.
   CHECK(std::abs(hold_gain / hold_curve - 1.0) < 0.10);
-  WARN(std::abs(hold_gain / hold_curve - 1.0) < 0.05);
 
   // The descent: each band's thrust over the high band's, against the curve's ratio.
   for (const Band& b : bands) {

@@ -146,6 +146,7 @@ TEST_CASE("run_case: a run stopped after the first step is interrupted and its f
   const std::string summary = read_all(dir.path / "summary.json");
   check_summary_keys(summary);
   CHECK(summary.find("\"interrupted\": true") != std::string::npos);
+  CHECK(summary.find("\"max_mean_speed_mps\": null") != std::string::npos);  // nan: no samples
   CHECK(summary.back() == '\n');
   CHECK(line_count(read_all(dir.path / "history.csv")) == 2);
   CHECK(line_count(read_all(dir.path / "groundwash.csv")) == 26);

@@ -26,6 +26,7 @@ using dustwake::ClusterState;
 using dustwake::ClusterStore;
 using dustwake::dust::count_mergeable;
 using dustwake::dust::merge_clusters;
+using dustwake::dust::MergeDraws;
 using dustwake::dust::MergeSettings;
 using dustwake::dust::MergeStatistics;
 
@@ -180,8 +181,8 @@ TEST_CASE("dust merge: weight, centre of mass, momentum, kinetic energy and mass
           const long live = count_mergeable(before);
           m.budget = trig.budget ? live / 2 : live + 1;
           m.per_cell_cap = 16;
-          boost::random::mt19937_64 rng(seed + 100);
-          const MergeStatistics st = merge_clusters(s, m, 7.5, rng);
+          const MergeDraws draws{std::uint64_t(seed + 100), 0};
+          const MergeStatistics st = merge_clusters(s, m, 7.5, draws);
           // 500 clusters in 2 m x 2 m x 1 m hold no cell over the cap of 16.
           if (trig.budget || n > 500) {
             CHECK(st.groups > 0);
@@ -204,8 +205,8 @@ TEST_CASE("dust merge: no merge across size classes; merged clusters carry their
     ClusterStore s = before;
     MergeSettings m;
     m.budget = count_mergeable(before) / 4;
-    boost::random::mt19937_64 rng(seed);
-    const MergeStatistics st = merge_clusters(s, m, 3.25, rng);
+    const MergeDraws draws{std::uint64_t(seed), 0};
+    const MergeStatistics st = merge_clusters(s, m, 3.25, draws);
     REQUIRE(st.groups > 0);
     const std::uint64_t first_new = before.id.back() + 1;
     std::vector<long double> w_before(4, 0.0L), w_after(4, 0.0L);
@@ -247,8 +248,8 @@ TEST_CASE("dust merge: a population under the budget and under the per-cell cap 
     MergeSettings m;
     m.budget = count_mergeable(before);  // at the budget, not above it
     m.per_cell_cap = 64;                 // 2400 eligible over 1600 cells of 0.5 m and 3 classes
-    boost::random::mt19937_64 rng(seed);
-    const MergeStatistics st = merge_clusters(s, m, 1.0, rng);
+    const MergeDraws draws{std::uint64_t(seed), 0};
+    const MergeStatistics st = merge_clusters(s, m, 1.0, draws);
     CHECK(st.groups == 0);
     CHECK(identical(before, s));
   }
@@ -263,8 +264,8 @@ TEST_CASE("dust merge: a population under the budget and under the per-cell cap 
       s.vz[j] = 0.25;
     }
     const ClusterStore before = s;
-    boost::random::mt19937_64 rng(9);
-    merge_clusters(s, MergeSettings{}, 1.0, rng);
+    const MergeDraws draws{9, 0};
+    merge_clusters(s, MergeSettings{}, 1.0, draws);
     if (n == 64) {
       CHECK(identical(before, s));
     } else {
@@ -284,8 +285,8 @@ TEST_CASE("dust merge: tracers and bed clusters are never touched, and kept clus
   ClusterStore s = before;
   MergeSettings m;
   m.budget = 100;  // as hard as it goes
-  boost::random::mt19937_64 rng(11);
-  const MergeStatistics st = merge_clusters(s, m, 2.0, rng);
+  const MergeDraws draws{11, 0};
+  const MergeStatistics st = merge_clusters(s, m, 2.0, draws);
   REQUIRE(st.groups > 0);
   std::unordered_map<std::uint64_t, std::size_t> slot_after;
   for (std::size_t j = 0; j < s.size(); ++j) slot_after[s.id[j]] = j;
@@ -331,8 +332,8 @@ TEST_CASE("dust merge: a pass over budget brings the eligible count under it, wi
     s = before;
     MergeSettings m;
     m.budget = budget;
-    boost::random::mt19937_64 rng(budget);
-    const MergeStatistics st = merge_clusters(s, m, 1.0, rng);
+    const MergeDraws draws{std::uint64_t(budget), 0};
+    const MergeStatistics st = merge_clusters(s, m, 1.0, draws);
     CHECK(count_mergeable(s) <= budget);
     CHECK(st.clusters_after == count_mergeable(s));
     CHECK(worst_change(before, s) < 1e-12);
@@ -347,15 +348,47 @@ TEST_CASE("dust merge: the same seed gives the same store bit for bit, another s
   MergeSettings m;
   m.budget = count_mergeable(before) / 3;
   ClusterStore a = before, b = before, c = before;
-  boost::random::mt19937_64 ra(5), rb(5), rc(6);
-  const MergeStatistics sa = merge_clusters(a, m, 1.0, ra);
-  const MergeStatistics sb = merge_clusters(b, m, 1.0, rb);
-  merge_clusters(c, m, 1.0, rc);
+  const MergeStatistics sa = merge_clusters(a, m, 1.0, MergeDraws{5, 0});
+  const MergeStatistics sb = merge_clusters(b, m, 1.0, MergeDraws{5, 0});
+  merge_clusters(c, m, 1.0, MergeDraws{6, 0});
   CHECK(identical(a, b));
-  CHECK(ra == rb);
   CHECK(sa.groups == sb.groups);
   CHECK(sa.passes == sb.passes);
   CHECK_FALSE(identical(a, c));
+}
+
+// The store's clusters as (id -> slot), to compare two stores cluster by cluster.
+std::map<std::uint64_t, std::size_t> slots_by_id(const ClusterStore& s) {
+  std::map<std::uint64_t, std::size_t> out;
+  for (std::size_t i = 0; i < s.size(); ++i) out[s.id[i]] = i;
+  return out;
+}
+
+TEST_CASE("dust merge: a store with its slots permuted merges to the same clusters, id by id, bit for bit") {
+  const ClusterStore before = make_population(20000, 3, 41, 2.0);
+  for (const bool over_budget : {true, false}) {
+    CAPTURE(over_budget);
+    MergeSettings m;
+    m.budget = over_budget ? count_mergeable(before) / 3 : 1000000;
+    m.per_cell_cap = over_budget ? m.per_cell_cap : 8;
+    ClusterStore a = before, b = before;
+    std::vector<std::size_t> from(b.size());
+    for (std::size_t i = 0; i < from.size(); ++i) from[i] = (i * 7919) % from.size();  // 7919 prime
+    b.reorder(from);
+    const MergeStatistics sa = merge_clusters(a, m, 1.0, MergeDraws{5, 3});
+    const MergeStatistics sb = merge_clusters(b, m, 1.0, MergeDraws{5, 3});
+    REQUIRE(sa.groups > 0);
+    CHECK(sa.groups == sb.groups);
+    const auto ia = slots_by_id(a), ib = slots_by_id(b);
+    REQUIRE(ia.size() == ib.size());
+    long differ = 0;
+    for (const auto& [id, i] : ia) {
+      const auto it = ib.find(id);
+      REQUIRE(it != ib.end());
+      differ += same_cluster(a, i, b, it->second) ? 0 : 1;
+    }
+    CHECK(differ == 0);
+  }
 }
 
 TEST_CASE("dust merge: clusters of one class but other diameter bits merge apart, so mass is conserved too") {
@@ -368,8 +401,8 @@ TEST_CASE("dust merge: clusters of one class but other diameter bits merge apart
     s.vx[j] = 1.0 + 1e-3 * i;
   }
   const ClusterStore before = s;
-  boost::random::mt19937_64 rng(3);
-  const MergeStatistics st = merge_clusters(s, MergeSettings{}, 1.0, rng);
+  const MergeDraws draws{3, 0};
+  const MergeStatistics st = merge_clusters(s, MergeSettings{}, 1.0, draws);
   CHECK(st.groups == 2);
   REQUIRE(s.size() == 4);
   CHECK(s.diameter[0] == s.diameter[1]);
@@ -400,8 +433,8 @@ TEST_CASE("dust merge: a boundary-layer pair spreads horizontally, along the gro
     MergeSettings m;
     m.velocity_bin_mps = 10.0;  // one bin and one cell, wherever their random origins fall
     m.cell_size_m = 10.0;
-    boost::random::mt19937_64 rng(3);
-    merge_clusters(s, m, 1.0, rng);
+    const MergeDraws draws{3, 0};
+    merge_clusters(s, m, 1.0, draws);
     REQUIRE(s.size() == 2);
     const double dx = s.vx[0] - s.vx[1], dy = s.vy[0] - s.vy[1], dz = s.vz[0] - s.vz[1];
     const double pair_e2 = 0.5 * w_sum * (s.vx[0] * s.vx[0] + s.vy[0] * s.vy[0] + s.vz[0] * s.vz[0] +

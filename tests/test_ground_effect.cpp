@@ -45,14 +45,15 @@ static void check_ground_effect(const dustwake::GroundEffectResult& ge) {
     // height only within two of its standard errors (batch means of its runs' revolutions).
     // The standard errors of two heights share the OGE reference's part, which cancels in
     // their difference, so adding them in quadrature is conservative. The strict statements
-    // are reported with WARN. How the ratios scatter between realisations:
-    // docs/validation.md, "Ground-effect sweep".
+    // are reported. How the ratios scatter between sweeps: docs/validation.md,
+    // "Ground-effect sweep".
     REQUIRE(std::isfinite(se));
     CHECK(se > 0.0);
     CHECK(p.thrust_ratio_constant_power > 1.0 - 2.0 * se);
     CHECK(p.thrust_ratio_constant_power < previous + 2.0 * std::hypot(se, previous_se));
-    WARN(p.thrust_ratio_constant_power > 1.0);  // the strict statements, reported
-    WARN(p.thrust_ratio_constant_power < previous);
+    MESSAGE("strictly above 1: " << (p.thrust_ratio_constant_power > 1.0)
+                                 << "; strictly below the height above: "
+                                 << (p.thrust_ratio_constant_power < previous));
     previous = p.thrust_ratio_constant_power;
     previous_se = se;
     worst = std::max(worst, std::abs(p.relative_difference_constant_power));

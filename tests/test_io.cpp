@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -19,10 +20,12 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "io/atomic_file.hpp"
 #include "io/csv_writer.hpp"
-#include "io/json_writer.hpp"
 #include "io/progress.hpp"
+#include "io/run_writer.hpp"
 #include "io/spec_table.hpp"
 #include "io/vtp_writer.hpp"
 
@@ -82,127 +85,68 @@ std::vector<std::string> lines_of(const std::string& s) {
 }  // namespace
 
 // ---------------------------------------------------------------------------------- JSON
+// summary.json's text (summary_text): what its readers rely on.
 
-TEST_CASE("json_escape: quotes, backslash, newline, control characters") {
-  CHECK(json_escape("plain text") == "plain text");
-  CHECK(json_escape("say \"hi\"") == "say \\\"hi\\\"");
-  CHECK(json_escape("C:\\dir") == "C:\\\\dir");
-  CHECK(json_escape("a\nb\tc\rd") == "a\\nb\\tc\\rd");
-  CHECK(json_escape(std::string("\x01\x1f", 2)) == "\\u0001\\u001f");
-  CHECK(json_escape(std::string("nul\0x", 5)) == "nul\\u0000x");
-  CHECK(json_escape("\b\f") == "\\b\\f");
+TEST_CASE("summary_text: non-finite numbers are null, integers stay integers") {
+  const nlohmann::ordered_json s = {{"nan", std::nan("")},
+                                    {"inf", std::numeric_limits<double>::infinity()},
+                                    {"minus_inf", -std::numeric_limits<double>::infinity()},
+                                    {"steps", 3L},
+                                    {"seed", std::numeric_limits<std::uint64_t>::max()},
+                                    {"low", std::numeric_limits<std::int64_t>::min()},
+                                    {"thrust_N", 3.0}};
+  CHECK(summary_text(s) ==
+        "{\n"
+        "  \"nan\": null,\n"
+        "  \"inf\": null,\n"
+        "  \"minus_inf\": null,\n"
+        "  \"steps\": 3,\n"
+        "  \"seed\": 18446744073709551615,\n"
+        "  \"low\": -9223372036854775808,\n"
+        "  \"thrust_N\": 3.0\n"  // stays a float for readers that tell the two apart
+        "}\n");
 }
 
-TEST_CASE("json_escape: UTF-8 passes through, invalid bytes become U+FFFD") {
-  CHECK(json_escape("\xc2\xb0" "C") == "\xc2\xb0" "C");                   // degree sign
-  CHECK(json_escape("\xf0\x9f\x9a\x81") == "\xf0\x9f\x9a\x81");           // 4-byte sequence
-  CHECK(json_escape("a\xff" "b") == "a\\ufffdb");                          // never valid
-  CHECK(json_escape("\xc3") == "\\ufffd");                                  // truncated
-  CHECK(json_escape("\xed\xa0\x80") == "\\ufffd\\ufffd\\ufffd");            // surrogate
+TEST_CASE("summary_text: keys in the order written, nested objects and arrays") {
+  nlohmann::ordered_json s;
+  s["version"] = "0.1.0";
+  s["rotors"] = nlohmann::ordered_json::array();
+  s["rotors"].push_back({{"name", "bo105"}, {"CT", 0.25}});
+  s["case"] = "case.toml";
+  s["version"] = "changed";  // replaced in place
+  s["times_s"] = std::vector<double>{0.0, 0.5};
+  s["empty"] = nlohmann::ordered_json::object();
+  CHECK(summary_text(s) ==
+        "{\n"
+        "  \"version\": \"changed\",\n"
+        "  \"rotors\": [\n"
+        "    {\n"
+        "      \"name\": \"bo105\",\n"
+        "      \"CT\": 0.25\n"
+        "    }\n"
+        "  ],\n"
+        "  \"case\": \"case.toml\",\n"
+        "  \"times_s\": [\n"
+        "    0.0,\n"
+        "    0.5\n"
+        "  ],\n"
+        "  \"empty\": {}\n"
+        "}\n");
 }
 
-TEST_CASE("JsonValue: scalars") {
-  CHECK(JsonValue().dump() == "null");
-  CHECK(JsonValue(nullptr).dump() == "null");
-  CHECK(JsonValue(true).dump() == "true");
-  CHECK(JsonValue(false).dump() == "false");
-  CHECK(JsonValue(42).dump() == "42");
-  CHECK(JsonValue(-7L).dump() == "-7");
-  CHECK(JsonValue(std::numeric_limits<std::int64_t>::min()).dump() == "-9223372036854775808");
-  CHECK(JsonValue(std::numeric_limits<std::uint64_t>::max()).dump() == "18446744073709551615");
-  CHECK(JsonValue(3.0).dump() == "3.0");  // stays a float for readers that distinguish
-  CHECK(JsonValue(2.5).dump() == "2.5");
-  CHECK(JsonValue(1e300).dump().find('e') != std::string::npos);
-  CHECK(JsonValue("text").dump() == "\"text\"");
-  CHECK(JsonValue(std::string("a\"b")).dump() == "\"a\\\"b\"");
-}
-
-TEST_CASE("JsonValue: non-finite doubles are written as null") {
-  CHECK(JsonValue(std::numeric_limits<double>::quiet_NaN()).dump() == "null");
-  CHECK(JsonValue(std::numeric_limits<double>::infinity()).dump() == "null");
-  CHECK(JsonValue(-std::numeric_limits<double>::infinity()).dump() == "null");
-  JsonValue o = JsonValue::object();
-  o["x"] = std::nan("");
-  CHECK(o.dump(0) == "{\"x\":null}");
-}
-
-TEST_CASE("JsonValue: doubles round-trip exactly") {
-  const double x = 0.1 + 0.2;  // 0.30000000000000004, not 0.3
-  const std::string text = JsonValue(x).dump();
-  CHECK(std::strtod(text.c_str(), nullptr) == x);
-  for (double v : {1.0 / 3.0, -2.718281828459045, 6.02214076e23, 5e-324, 1.7976931348623157e308}) {
-    const std::string t = JsonValue(v).dump();
-    CHECK(std::strtod(t.c_str(), nullptr) == v);
+TEST_CASE("summary_text: doubles read back exactly") {
+  for (double v : {0.1 + 0.2, 1.0 / 3.0, -2.718281828459045, 6.02214076e23, 1e-7, 5e-324,
+                   1.7976931348623157e308}) {
+    const std::string t = summary_text(nlohmann::ordered_json(v));
+    CHECK_MESSAGE(std::strtod(t.c_str(), nullptr) == v, t);
   }
 }
 
-TEST_CASE("JsonValue: nested object and array dump") {
-  JsonValue root = JsonValue::object();
-  root["name"] = "bo105";
-  root["steps"] = 3;
-  JsonValue& rotor = root["rotor"] = JsonValue::object();
-  rotor["radius_m"] = 4.91;
-  rotor["blades"] = 4;
-  root["times"] = JsonValue::array({0.0, 0.5});
-  JsonValue& runs = root["runs"] = JsonValue::array();
-  runs.push_back(JsonValue::object())["ok"] = true;
-  runs.push_back(JsonValue());
-  root["empty_obj"] = JsonValue::object();
-  root["empty_arr"] = JsonValue::array();
-
-  CHECK(root.dump(0) ==
-        "{\"name\":\"bo105\",\"steps\":3,\"rotor\":{\"radius_m\":4.91,\"blades\":4},"
-        "\"times\":[0.0,0.5],\"runs\":[{\"ok\":true},null],\"empty_obj\":{},\"empty_arr\":[]}");
-  CHECK(root.dump() ==
-        "{\n"
-        "  \"name\": \"bo105\",\n"
-        "  \"steps\": 3,\n"
-        "  \"rotor\": {\n"
-        "    \"radius_m\": 4.91,\n"
-        "    \"blades\": 4\n"
-        "  },\n"
-        "  \"times\": [0.0, 0.5],\n"
-        "  \"runs\": [\n"
-        "    {\n"
-        "      \"ok\": true\n"
-        "    },\n"
-        "    null\n"
-        "  ],\n"
-        "  \"empty_obj\": {},\n"
-        "  \"empty_arr\": []\n"
-        "}");
-}
-
-TEST_CASE("JsonValue: object keeps insertion order, assignment replaces in place") {
-  JsonValue o;  // null becomes an object on first operator[]
-  o["b"] = 1;
-  o["a"] = 2;
-  o["b"] = "changed";
-  REQUIRE(o.is_object());
-  REQUIRE(o.size() == 2);
-  CHECK(o.members()[0].first == "b");
-  CHECK(o.at("b").as_string() == "changed");
-  CHECK(o.at("a").as_int() == 2);
-  CHECK(o.contains("a"));
-  CHECK_FALSE(o.contains("z"));
-  CHECK_THROWS_AS(o.at("z"), std::out_of_range);
-  CHECK(o.dump(0) == "{\"b\":\"changed\",\"a\":2}");
-  CHECK(json_escape("k\"ey") == "k\\\"ey");
-  o["k\"ey"] = 0.25;
-  CHECK(o.dump(0).find("\"k\\\"ey\":0.25") != std::string::npos);
-}
-
-TEST_CASE("JsonValue: misuse throws logic_error") {
-  JsonValue n = 1.5;
-  CHECK_THROWS_AS(n["key"], std::logic_error);
-  CHECK_THROWS_AS(n.push_back(1), std::logic_error);
-  CHECK_THROWS_AS(n.as_string(), std::logic_error);
-  CHECK(n.as_double() == 1.5);
-  JsonValue a = JsonValue::array_from(std::vector<double>{1.0, 2.0});
-  CHECK(a.size() == 2);
-  CHECK(a.at(1).as_double() == 2.0);
-  CHECK_THROWS_AS(a.at(2), std::out_of_range);
-  CHECK_THROWS_AS(a["key"], std::logic_error);
+TEST_CASE("summary_text: strings escaped, bytes that are not UTF-8 become U+FFFD") {
+  const nlohmann::ordered_json s = {
+      {"case", std::string("say \"hi\"\n\x01 a\xff" "b \xc2\xb0" "C")}};
+  CHECK(summary_text(s) ==
+        "{\n  \"case\": \"say \\\"hi\\\"\\n\\u0001 a\xef\xbf\xbd" "b \xc2\xb0" "C\"\n}\n");
 }
 
 // ----------------------------------------------------------------------------------- CSV

@@ -2,12 +2,16 @@
  * 3R (R = 4.912 m) for 1 s, then flies straight down to 0.5R in 10 s (1.23 m/s) at constant
  * collective, over a bed of 100 um dust.
  *
- *   c_coupling [CASE.toml [SECONDS]]
+ *   c_coupling [CASE.toml [SECONDS [BUDGET_MS [WIND_MPS]]]]
  *
  * CASE.toml defaults to the installed examples/landing_approach.toml; SECONDS (default 11, the
  * whole flight) stops the same flight early, for a quick check. Each frame it sets the hub's
  * position and velocity, steps 1/60 s and reads the thrust; every 30 frames (0.5 s) it prints
- * one row:
+ * one row. With BUDGET_MS a frame steps as a simulator with a hard frame budget would
+ * (dw_sim_step_budget(): internal steps only while the frame's wall time is below BUDGET_MS,
+ * at least one; the simulation may then fall behind the frame clock and catch up later, so
+ * the rows depend on the machine); without it, dw_sim_step(). WIND_MPS (default 0) is a wind
+ * along +x that the weather sets at the start of the descent (dw_sim_set_wind()). The row:
  *   t_s         the caller's clock at the end of the row's frames
  *   z_over_R    the hub height over R, averaged over the row's frames
  *   thrust_N    the thrust averaged over the row's frames (a 4-bladed rotor's instantaneous
@@ -28,6 +32,11 @@
  *   T_30down    the same 30 deg below the horizon (the ray ends on the ground)
  *   lifted      lift-offs of dust clusters so far (counted by an event callback; a cluster
  *               that came down again can lift off again)
+ *   behind_s    how far the simulation is behind the frame clock at the row's end (under one
+ *               internal step, 5.9 ms, without BUDGET_MS; dw_sim_behind())
+ *   pitch_Nm    the hub's pitch moment over the last rotor turn (dw_sim_rotor_hub_loads(), hub
+ *               frame): what a flight model adds to the airframe's moments. The pilot's cyclic
+ *               (dw_sim_set_cyclic()) is held at zero here, so it stays near zero.
  * Exits non-zero, with the library's message, as soon as a call fails, or if the callback
  * missed an event. Plain C99 that includes only dustwake.h. */
 #include <stdio.h>
@@ -79,6 +88,8 @@ static int count_lift_offs(int kind, int64_t count, double time_s, void* user_da
 int main(int argc, char** argv) {
   const char* case_path = argc > 1 ? argv[1] : DEFAULT_CASE;
   const double seconds = argc > 2 ? atof(argv[2]) : hover_s + descent_s;
+  const double budget_s = argc > 3 ? atof(argv[3]) * 1e-3 : -1.0; /* < 0: no budget */
+  const double wind_mps = argc > 4 ? atof(argv[4]) : 0.0;
   /* Straight ahead (+x) and 30 deg down: (cos 30, 0, -sin 30). */
   const double directions[6] = {1.0, 0.0, 0.0, 0.8660254037844386, 0.0, -0.5};
   const long frames = (long)(seconds / frame_s + 0.5), row_frames = 30;
@@ -88,8 +99,8 @@ int main(int argc, char** argv) {
   int64_t lifted = 0, lifted_counted = 0;
   dw_sim* sim = NULL;
 
-  if (argc > 3 || !(seconds > 0.0)) {
-    fprintf(stderr, "usage: c_coupling [CASE.toml [SECONDS > 0]]\n");
+  if (argc > 5 || !(seconds > 0.0) || (argc > 3 && !(budget_s >= 0.0))) {
+    fprintf(stderr, "usage: c_coupling [CASE.toml [SECONDS > 0 [BUDGET_MS >= 0 [WIND_MPS]]]]\n");
     return 2;
   }
   if (dw_version_number() != DW_VERSION_NUMBER) {
@@ -104,8 +115,8 @@ int main(int argc, char** argv) {
     goto fail;
   printf("dustwake %s: %s, collective held at %.3f deg\n", dw_version_string(), case_path,
          collective);
-  printf("%6s %8s %9s %7s %7s %8s %8s %7s\n", "t_s", "z_over_R", "thrust_N", "gain", "CB_eq1",
-         "T_ahead", "T_30down", "lifted");
+  printf("%6s %8s %9s %7s %7s %8s %8s %7s %8s %8s\n", "t_s", "z_over_R", "thrust_N", "gain",
+         "CB_eq1", "T_ahead", "T_30down", "lifted", "behind_s", "pitch_Nm");
 
   for (frame = 0; frame < frames; ++frame) {
     const double t0 = frame * frame_s, t1 = t0 + frame_s;
@@ -114,8 +125,15 @@ int main(int argc, char** argv) {
     const double hub[3] = {0.0, 0.0, planned_height(t0)};
     const double hub_velocity[3] = {0.0, 0.0, (planned_height(t1) - planned_height(t0)) / frame_s};
     double thrust = 0.0, torque = 0.0, power = 0.0, ct = 0.0;
+    if (frame == (long)(hover_s / frame_s + 0.5)) { /* the descent starts: the weather's wind */
+      const double wind[3] = {wind_mps, 0.0, 0.0};
+      if (!check(dw_sim_set_wind(sim, wind), sim, "set_wind")) goto fail;
+    }
     if (!check(dw_sim_set_hub_motion(sim, 0, hub, hub_velocity), sim, "set_hub_motion") ||
-        !check(dw_sim_step(sim, frame_s), sim, "step") ||
+        !check(dw_sim_set_cyclic(sim, 0, 0.0, 0.0), sim, "set_cyclic") || /* the pilot's stick */
+        !check(budget_s >= 0.0 ? dw_sim_step_budget(sim, frame_s, budget_s, NULL)
+                               : dw_sim_step(sim, frame_s),
+               sim, "step") ||
         !check(dw_sim_rotor_loads(sim, 0, &thrust, &torque, &power, &ct), sim, "rotor_loads"))
       goto fail;
     sum_thrust += thrust;
@@ -129,8 +147,12 @@ int main(int argc, char** argv) {
 
     {
       const double mean_thrust = sum_thrust / in_row, z_over_R = sum_z / in_row / radius_m;
-      double position[3], velocity[3], eye[3], transmittance[2], t = 0.0;
+      double position[3], velocity[3], eye[3], transmittance[2], t = 0.0, behind = 0.0;
+      double force[3], moment[3];
       if (!check(dw_sim_requested_time(sim, &t), sim, "requested_time") ||
+          !check(dw_sim_rotor_hub_loads(sim, 0, DW_FRAME_HUB, DW_LOADS_REVOLUTION_MEAN, force,
+                                        moment), sim, "rotor_hub_loads") ||
+          !check(dw_sim_behind(sim, &behind), sim, "behind") ||
           !check(dw_sim_hub_motion(sim, 0, position, velocity), sim, "hub_motion"))
         goto fail;
       eye[0] = position[0] + 1.0; /* the pilot's eye: 1.0 m forward, 1.0 m below the hub */
@@ -140,13 +162,13 @@ int main(int argc, char** argv) {
                  "line_of_sight"))
         goto fail;
       if (t_oge > 0.0)
-        printf("%6.2f %8.3f %9.1f %7.4f %7.4f %8.4f %8.4f %7lld\n", t, z_over_R, mean_thrust,
-               mean_thrust / t_oge, cheeseman_bennett(z_over_R), transmittance[0],
-               transmittance[1], (long long)lifted);
+        printf("%6.2f %8.3f %9.1f %7.4f %7.4f %8.4f %8.4f %7lld %8.4f %8.1f\n", t, z_over_R,
+               mean_thrust, mean_thrust / t_oge, cheeseman_bennett(z_over_R), transmittance[0],
+               transmittance[1], (long long)lifted, behind, moment[1]);
       else
-        printf("%6.2f %8.3f %9.1f %7s %7.4f %8.4f %8.4f %7lld\n", t, z_over_R, mean_thrust, "-",
-               cheeseman_bennett(z_over_R), transmittance[0], transmittance[1],
-               (long long)lifted);
+        printf("%6.2f %8.3f %9.1f %7s %7.4f %8.4f %8.4f %7lld %8.4f %8.1f\n", t, z_over_R,
+               mean_thrust, "-", cheeseman_bennett(z_over_R), transmittance[0],
+               transmittance[1], (long long)lifted, behind, moment[1]);
     }
     in_row = 0;
     sum_thrust = sum_z = 0.0;

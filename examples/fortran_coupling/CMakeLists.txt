@@ -19,6 +19,7 @@ else()
   target_link_libraries(fortran_coupling PRIVATE dustwake::dustwake_c)
 endif()
 if(CMAKE_Fortran_COMPILER_ID STREQUAL "GNU")
-  # Standard Fortran 2003, the module included, with warnings as errors.
-  target_compile_options(fortran_coupling PRIVATE -std=f2003 -Wall -Wextra -pedantic -Werror)
+  # Standard Fortran 2018 (the module's optional arguments; the program itself is Fortran
+  # 2003), the module included, with warnings as errors.
+  target_compile_options(fortran_coupling PRIVATE -std=f2018 -Wall -Wextra -pedantic -Werror)
 endif()

@@ -14,8 +14,11 @@
 ! eye (1.0 m forward of and 1.0 m below the hub) straight ahead and 30 deg down; the dust
 ! lift-offs so far (counted by an event callback). Stops with exit status 1 and the library's
 ! message as soon as a call fails, or if the callback missed an event.
-! The callback lives in a module: an event callback must be a module (or external) procedure,
-! not an internal one of the program (capi/dustwake.f90, dw_sim_set_event_callback).
+! The callback lives in a module because it must: an event callback is a module procedure (or
+! an external one), never an internal one after the program's `contains`. The library keeps
+! its address and calls it from every later step, and an internal procedure's address (a
+! stack trampoline giving it its host's variables) is not valid then, nor portable
+! (capi/dustwake.f90, dw_sim_set_event_callback).
 module coupling_events
   use, intrinsic :: iso_c_binding
   use dustwake, only: DW_EVENT_ENTRAINMENT
@@ -56,7 +59,7 @@ program fortran_coupling
   character(len=4096) :: path, arg
   real(c_double) :: seconds, t0, t1, t, thrust, torque, power, ct, collective
   real(c_double) :: hub(3), hub_velocity(3), position(3), velocity(3), eye(3)
-  real(c_double) :: optical_depth(2), transmittance(2)
+  real(c_double) :: transmittance(2)
   real(c_double) :: t_oge, sum_thrust, sum_z, sum_reference, mean_thrust, z_over_R
   logical :: have_reference
   integer(c_int64_t), target :: lifted
@@ -122,8 +125,9 @@ program fortran_coupling
     call check(dw_sim_requested_time(sim, t), sim, 'requested_time')
     call check(dw_sim_hub_motion(sim, 0_c_size_t, position, velocity), sim, 'hub_motion')
     eye = position + [1.0_c_double, 0.0_c_double, -1.0_c_double]  ! the pilot's eye
+    ! The optical depth is left out (an optional output: NULL in C); only T is printed.
     call check(dw_sim_line_of_sight(sim, eye, 2_c_size_t, directions, 100.0_c_double, &
-                                    optical_depth, transmittance), sim, 'line_of_sight')
+                                    transmittance=transmittance), sim, 'line_of_sight')
     if (have_reference) then
       write (*, '(f6.2, f9.3, f10.1, 2f8.4, 2f9.4, i8)') t, z_over_R, mean_thrust, &
           mean_thrust / t_oge, cheeseman_bennett(z_over_R), transmittance, lifted

@@ -72,6 +72,11 @@ struct RotorSpec {
   std::optional<double> collective_deg;
   std::optional<double> trim_thrust_N;
   double collective_ref = 0.75;  ///< rotor.N.collective_ref: r/R where theta_0 applies, [0, 1]
+  /// rotor.N.cyclic_1c_deg, rotor.N.cyclic_1s_deg, [-20, 20]: the cyclic pitch of
+  /// theta = theta_0 + theta_1c cos psi + theta_1s sin psi, psi the blade azimuth from over the
+  /// tail (the hub frame's -x) in the sense of rotation; rigid blades (no flapping).
+  double cyclic_1c_deg = 0.0;
+  double cyclic_1s_deg = 0.0;
   int stations = 12;             ///< rotor.N.stations: lifting-line panels, [10, 100]
   AirfoilPolar airfoil;          ///< rotor.N.airfoil: the [rotor.airfoil] sub-table
 };

@@ -62,6 +62,9 @@ struct ClusterStore {
                   std::int32_t bed_site = -1);
   /// Removes the slots whose `keep` is false, keeping the order of the rest.
   void compact(const std::vector<char>& keep);
+  /// Moves the cluster in slot from[k] to slot k, for every k; `from` is a permutation of the
+  /// slots. Ids and the next id are unchanged.
+  void reorder(const std::vector<std::size_t>& from);
   /// Mass of slot i, kg: weight x rho_p pi d^3 / 6.
   double mass(std::size_t i) const;
   /// Time-averaged speed of slot i over its flights, m/s: flight_m / flight_s (0 before any).
@@ -81,6 +84,8 @@ struct ClusterStore {
 
  private:
   void check_lengths() const;  // throws StateError
+  template <class F>
+  void for_each_array(F&& f);  // f(v) for every per-slot array v
   std::uint64_t next_id_ = 0;
 };
 

@@ -21,9 +21,10 @@
 //     the angle of repose (every slump_interval_steps steps; src/dust/bed_slump.hpp);
 //  7. with [dust.merge], clusters are merged to the budget (SPEC 6).
 // Every step's events go, in time order, to the registered callbacks.
-// Results do not depend on the thread count: random numbers are drawn in slot order (and, for
-// bombardment, in event order) from seeded streams, and every cluster's parallel update reads
-// only its own data.
+// Results depend on run.seed only, neither on the thread count nor on the order of the slots:
+// every random number is keyed by the seed, its stream, a cluster id and the step
+// (src/dust/keyed_random.hpp), impacts are processed in (time, id) order, the sums that feed
+// back run in id order, and every cluster's parallel update reads only its own data.
 #pragma once
 
 #include <array>
@@ -150,19 +151,30 @@ class DustCloud {
   void step(double dt, const AirVelocity& air);
   double time() const;
 
-  /// The whole dynamic state (dustwake/state.hpp): clusters, bed, random streams, counters.
+  /// The whole dynamic state (dustwake/state.hpp): clusters, bed, counters (the random
+  /// draws are keyed by the seed, the ids and the step, and hold no state).
   std::string save_state() const;
   /// Restores a state from save_state() of a DustCloud of the same case. Throws StateError
   /// (and changes nothing) for bytes that are not one. Registered callbacks stay.
   void load_state(const std::string& bytes);
 
   const ClusterStore& clusters() const;
+  /// A testing aid: moves the clusters to an order of slots drawn from `seed` (tracers too,
+  /// so slots 0 .. tracers()-1 hold them no longer). It must change no result, as every random
+  /// draw is keyed by ids and every sum that feeds back runs in id order
+  /// (tests/test_keyed_order.cpp checks it). Call between steps.
+  void permute_slots(std::uint64_t seed);
   const std::vector<SizeClass>& size_classes() const;
   std::vector<ClassStatistics> statistics() const;
   PopulationStatistics population() const;
   /// Registers a callback for the kinds in `mask`; it is called after every step with that
-  /// step's events, in time order. A callback must not throw.
-  void add_event_callback(EventMask mask, EventCallback callback);
+  /// step's events, in time order. A callback must not throw. Returns its number, for
+  /// set_event_callback_mask().
+  std::size_t add_event_callback(EventMask mask, EventCallback callback);
+  /// Changes the kinds the callback numbered `callback` is given, from the next step on
+  /// (0: none). Events of a kind no callback asks for are not made, so a callback set to 0
+  /// costs nothing; what the cloud does never depends on the masks.
+  void set_event_callback_mask(std::size_t callback, EventMask mask);
   MassLedger ledger() const;
   /// The bed's mass per ground cell at t = 0 and now (empty without bombardment or bed).
   BedChangeMap bed_change() const;

@@ -47,6 +47,11 @@ class Engine {
   /// DustCloud::counters() over it (all zero without dust).
   DustCounters step();
 
+  /// Sets the uniform wind, m/s, from the next step on (Simulation::set_wind()); when it
+  /// changes, the dust's velocity grid (if any) is sampled anew at the next dust step, so
+  /// that the dust sees the new wind at once. Setting the wind it has changes nothing.
+  void set_wind(const Vec3Array& wind_mps);
+
   const Case& held() const;
   Simulation& simulation();
   const Simulation& simulation() const;

@@ -80,8 +80,9 @@ struct PilotView {
 /// A ray counts as obscured when less than half its light gets through.
 constexpr double kObscuredBelow = 0.5;
 
-/// The view of `clusters` from `camera` (SPEC 6a: T = exp(-integral sigma ds), Beer-Lambert).
+/// The view of `clusters` from `camera` (SPEC 6a: T = exp(-integral sigma ds), Beer-Lambert),
+/// its rays traced on `threads` threads (0: OpenMP's default).
 PilotView compute_pilot_view(const ClusterStore& clusters, const PilotCamera& camera,
-                             double cell_m, double q_ext, double time_s);
+                             double cell_m, double q_ext, double time_s, int threads = 0);
 
 }  // namespace dustwake

@@ -36,6 +36,11 @@ struct RotorResult {
   double CP = 0.0;
   double collective_deg = 0.0;    ///< theta_0 at rotor.collective_ref
   double induced_power_factor = 0.0;  ///< kappa = P_induced / (T v_h), v_h = sqrt(T/(2 rho A))
+  /// The blades' aerodynamic force, N, and its moment about the hub, N m, in the case frame.
+  Vec3Array force_N{}, moment_Nm{};
+  /// The same in the hub frame (x, y in the disk plane, z the shaft axis): H and Y forces and
+  /// the thrust; roll and pitch moments and the yaw moment -Q ("ccw") or +Q ("cw").
+  Vec3Array hub_force_N{}, hub_moment_Nm{};
 };
 
 /// A wake filament as a polyline (for snapshots): points in m, per-segment values.
@@ -69,11 +74,18 @@ class Simulation {
   double dt() const;                 ///< s
   long steps() const;
   double revolution_period() const;  ///< s, of rotor 0 (or dt when there is no rotor)
+  /// The start of the last step, s: the time rotor_results() were solved at (0 before the
+  /// first step; it stays put when set_rpm() changes dt()).
+  double loads_time() const;
 
   std::vector<RotorResult> rotor_results() const;
   std::size_t rotor_count() const;
   void set_collective_deg(std::size_t rotor, double collective_deg);
   double collective_deg(std::size_t rotor) const;  ///< theta_0 used by the next step, deg
+  /// Sets `rotor`'s cyclic pitch theta_1c, theta_1s (deg) from the next step on
+  /// (rotor::PitchControls: theta = theta_0 + theta_1c cos psi + theta_1s sin psi).
+  void set_cyclic_deg(std::size_t rotor, double cyclic_1c_deg, double cyclic_1s_deg);
+  std::array<double, 2> cyclic_deg(std::size_t rotor) const;  ///< theta_1c, theta_1s, deg
 
   /// Flies `rotor`'s hub: from now on it passes through `position_m` at time `at_time_s` and
   /// moves with the constant `velocity_mps` (the blades, their loads and the wake they emit
@@ -111,6 +123,12 @@ class Simulation {
   bool trim_converged(std::size_t rotor, double tolerance) const;
   /// Mean loads over the last completed revolution of rotor 0.
   std::vector<RotorResult> revolution_mean() const;
+
+  /// Sets the uniform wind, m/s, from the next step on: it carries the free markers and the
+  /// far wake, the blade sections see it, and velocity() (so the dust) adds it. Part of the
+  /// state (save_state()). The caller checks the range (air.wind_mps: each |.| <= 100).
+  void set_wind(const Vec3Array& wind_mps);
+  Vec3Array wind() const;  ///< m/s: air.wind_mps until set_wind()
 
   /// Air velocity (wind + induced by all wakes and blades, images included), m/s, at the n
   /// points (3 n doubles each, x0 y0 z0 x1 ...).

@@ -3,7 +3,8 @@
 //
 // A state is everything a step changes (wake markers and circulations, blade kinematics,
 // collectives, trim and revolution averages, the wake integrator's step control, every dust
-// cluster, the bed's erodible mass, the random streams, counters and ledger), not the case:
+// cluster, the bed's erodible mass, counters and ledger; the dust's draws are keyed by the
+// seed, ids and step and hold no state), not the case:
 // it is loaded into an object built from the same case. Loading it and stepping on gives,
 // bit for bit, the numbers the saved object would have given, and saving again gives the
 // same bytes. The bytes are those of this build (byte order, sizes, format version): keep

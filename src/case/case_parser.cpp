@@ -387,6 +387,8 @@ RotorSpec read_rotor(const Reporter& rep, const toml::table& table, std::size_t 
     s.fail_table("rotor." + n + ": set one of collective_deg (fixed collective) or "
                  "trim_thrust_N (collective trimmed to that thrust)");
   r.collective_ref = s.number("collective_ref", r.collective_ref, closed(0, 1));
+  r.cyclic_1c_deg = s.number("cyclic_1c_deg", r.cyclic_1c_deg, closed(-20, 20));
+  r.cyclic_1s_deg = s.number("cyclic_1s_deg", r.cyclic_1s_deg, closed(-20, 20));
   r.stations = static_cast<int>(s.integer("stations", r.stations, closed(10, 100)));
   r.airfoil = read_airfoil(rep, s.subtable("airfoil"), s.full("airfoil."));
   s.finish();

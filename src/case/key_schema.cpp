@@ -79,8 +79,8 @@ const std::vector<std::string>& case_table_keys(CaseTable table) {
   static const std::vector<std::string> rotor{
       "name",         "blades",           "radius_m",     "chord_m",        "root_cutout",
       "twist_deg",    "rpm",              "rotation",     "hub_m",          "hub_velocity_mps",
-      "azimuth0_deg", "collective_deg",   "trim_thrust_N", "collective_ref", "stations",
-      "airfoil"};
+      "azimuth0_deg", "collective_deg",   "trim_thrust_N", "collective_ref", "cyclic_1c_deg",
+      "cyclic_1s_deg", "stations",        "airfoil"};
   static const std::vector<std::string> airfoil{"lift_slope_per_rad", "zero_lift_deg", "cl_max",
                                                 "cl_min", "cd0", "cd1", "cd2"};
   static const std::vector<std::string> wake{"azimuth_step_deg",   "turns",        "trailed",

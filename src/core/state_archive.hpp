@@ -160,7 +160,7 @@ class StateReader {
     if constexpr (std::is_arithmetic_v<T> || std::is_enum_v<T>) {
       const std::size_t n = length(sizeof(T), "an array");
       v.resize(n);
-      std::memcpy(v.data(), data_ + at_, n * sizeof(T));
+      if (n > 0) std::memcpy(v.data(), data_ + at_, n * sizeof(T));  // data() may be null at 0
       at_ += n * sizeof(T);
     } else {
       const std::size_t n = length(1, "a list");  // every element takes a byte at least

@@ -7,6 +7,7 @@
 #include "dust/cluster_merge.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -15,6 +16,7 @@
 #include <boost/random/uniform_real_distribution.hpp>
 
 #include "dust/grain_physics.hpp"
+#include "dust/keyed_random.hpp"
 
 namespace dustwake::dust {
 namespace {
@@ -24,6 +26,8 @@ constexpr int kMaxSweeps = 12;  // budget sweeps with cell and bin edges x1, x2,
 // group's higher moments (its spread beyond the variance, its extent in space), so the fewer
 // the better; the margin keeps the next steps' births from triggering a pass at once.
 constexpr double kBudgetTarget = 0.9;
+// The cluster id in the key of a sweep's grid shifts: one no cluster has (ids count up from 0).
+constexpr std::uint64_t kNoCluster = ~std::uint64_t(0);
 
 // One velocity group of a sweep: keys [begin, end) of one (class, state, cell, velocity cell).
 struct Group {
@@ -154,8 +158,8 @@ void horizontal_spread_axis(const ClusterStore& s, const Key* g, const Key* h, c
 // vector normal to U (horizontal in the boundary layer: horizontal_spread_axis). Then
 // sum w = W, sum w x = W X, sum w v = W U and sum w |v|^2 = W |U|^2 + W a^2, the group's,
 // with the cross terms cancelling in the pair.
-void merge_group(ClusterStore& s, const Key* g, const Key* h, double time_s,
-                 boost::random::mt19937_64& rng, std::vector<char>& keep) {
+void merge_group(ClusterStore& s, const Key* g, const Key* h, double time_s, KeyedBits& rng,
+                 std::vector<char>& keep) {
   double w_total = 0.0, wx[3] = {0, 0, 0}, wv[3] = {0, 0, 0}, wt[5] = {0, 0, 0, 0, 0};
   for (const Key* k = g; k != h; ++k) {
     const std::size_t i = k->slot;
@@ -184,7 +188,7 @@ void merge_group(ClusterStore& s, const Key* g, const Key* h, double time_s,
   }
   const double spread = std::sqrt(std::max(0.0, w_var / w_total));  // a
 
-  // Two draws per group whatever U is, so the stream does not depend on rounding of |U|.
+  // Two draws per group whatever U is (keyed by the group's first, smallest, id).
   boost::random::uniform_real_distribution<double> u01(0.0, 1.0);
   const double r1 = u01(rng), r2 = u01(rng);
   double e[3];
@@ -231,8 +235,61 @@ long count_mergeable(const ClusterStore& s) {
   return n;
 }
 
+namespace {
+
+// A sweep's grid origins, fractions of a cell, keyed by (step, sweep): each sweep moves them,
+// so that no cell boundary stays in place and heavy clusters do not accumulate systematically
+// at fixed points (WarpX shifts its bins likewise).
+std::array<double, 6> grid_shifts(const MergeDraws& draws, int sweep) {
+  KeyedBits shifts(draws.run_seed, RandomStream::merging, kNoCluster, draws.step,
+                   std::uint64_t(sweep));
+  boost::random::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::array<double, 6> shift{};
+  for (double& f : shift) f = u01(shifts);
+  return shift;
+}
+
+// The mergeable clusters' keys for a sweep whose cells are `scale` times the settings' size,
+// sorted: by grain and state, position cell, velocity cell and id.
+void sweep_keys(const ClusterStore& s, const MergeSettings& m, double scale,
+                const std::array<double, 6>& shift, double surface_m, std::vector<Key>& keys) {
+  const double inv_h = 1.0 / (m.cell_size_m * scale);
+  const double inv_b = 1.0 / (m.velocity_bin_mps * scale);
+  keys.clear();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (!is_mergeable(s, i)) continue;
+    const std::int32_t c[6] = {
+        cell_of(s.x[i], inv_h, shift[0]),  cell_of(s.y[i], inv_h, shift[1]),
+        height_cell(s, i, inv_h, scale, shift[2], surface_m),  cell_of(s.vx[i], inv_b, shift[3]),
+        cell_of(s.vy[i], inv_b, shift[4]), cell_of(s.vz[i], inv_b, shift[5])};
+    const auto grain_state = std::int32_t(grain_hash(s, i) << 8 | std::uint64_t(s.state[i]));
+    keys.push_back(Key{{pack(s.size_class[i], grain_state), pack(c[0], c[1]), pack(c[2], c[3]),
+                        pack(c[4], c[5])},
+                       s.id[i], i});
+  }
+  std::sort(keys.begin(), keys.end());
+}
+
+// The groups of one cell, keys[c, c_end): runs of 3 or more clusters in one velocity cell and
+// of one grain. Diameter and density are one class's in practice; clusters of other bits
+// (sorted apart by the grain hash, or split here on a collision) merge apart, as one group
+// could not conserve both weight and mass.
+void cell_groups(const ClusterStore& s, const std::vector<Key>& keys, std::size_t c,
+                 std::size_t c_end, std::vector<Group>& groups) {
+  for (std::size_t g = c; g != c_end;) {
+    std::size_t g_end = g + 1;
+    while (g_end != c_end && keys[g_end].same_velocity_cell(keys[g]) &&
+           same_grain(s, keys[g_end].slot, keys[g].slot))
+      ++g_end;
+    if (g_end - g >= 3) groups.push_back(Group{g, g_end});
+    g = g_end;
+  }
+}
+
+}  // namespace
+
 MergeStatistics merge_clusters(ClusterStore& s, const MergeSettings& m, double time_s,
-                               boost::random::mt19937_64& rng, double surface_m) {
+                               const MergeDraws& draws, double surface_m) {
   MergeStatistics st;
   long live = count_mergeable(s);
   st.clusters_before = live;
@@ -245,37 +302,18 @@ MergeStatistics merge_clusters(ClusterStore& s, const MergeSettings& m, double t
   std::vector<Key> keys;
   keys.reserve(std::size_t(live));
   std::vector<char> keep;
-  boost::random::uniform_real_distribution<double> u01(0.0, 1.0);
   for (int sweep = 0; sweep < (over_budget ? kMaxSweeps : 1); ++sweep) {
     if (over_budget && live <= target) break;
-    // Cell and bin edges double with each budget sweep; the grid origins move by a random
-    // fraction of a cell each sweep, so that no cell boundary stays in place and heavy clusters
-    // do not accumulate systematically at fixed points (WarpX shifts its bins likewise).
-    const double scale = std::ldexp(1.0, sweep);
-    const double inv_h = 1.0 / (m.cell_size_m * scale);
-    const double inv_b = 1.0 / (m.velocity_bin_mps * scale);
-    double shift[6];
-    for (double& f : shift) f = u01(rng);
-
-    keys.clear();
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      if (!is_mergeable(s, i)) continue;
-      const std::int32_t c[6] = {
-          cell_of(s.x[i], inv_h, shift[0]),  cell_of(s.y[i], inv_h, shift[1]),
-          height_cell(s, i, inv_h, scale, shift[2], surface_m),  cell_of(s.vx[i], inv_b, shift[3]),
-          cell_of(s.vy[i], inv_b, shift[4]), cell_of(s.vz[i], inv_b, shift[5])};
-      const auto grain_state = std::int32_t(grain_hash(s, i) << 8 | std::uint64_t(s.state[i]));
-      keys.push_back(Key{{pack(s.size_class[i], grain_state), pack(c[0], c[1]), pack(c[2], c[3]),
-                          pack(c[4], c[5])},
-                         s.id[i], i});
-    }
-    std::sort(keys.begin(), keys.end());
+    // Cell and bin edges double with each budget sweep.
+    sweep_keys(s, m, std::ldexp(1.0, sweep), grid_shifts(draws, sweep), surface_m, keys);
     ++st.passes;
 
     const std::size_t n_before = s.size();
     keep.assign(n_before, 1);
     const Key* const k0 = keys.data();
     const auto merge = [&](const Group& g) {
+      KeyedBits rng(draws.run_seed, RandomStream::merging, k0[g.begin].id, draws.step,
+                    std::uint64_t(sweep));
       merge_group(s, k0 + g.begin, k0 + g.end, time_s, rng, keep);
       ++st.groups;
       live -= long(g.size()) - 2;
@@ -288,28 +326,16 @@ MergeStatistics merge_clusters(ClusterStore& s, const MergeSettings& m, double t
       std::size_t c_end = c + 1;
       while (c_end != keys.size() && keys[c_end].same_cell(keys[c])) ++c_end;
       const long excess = long(c_end - c) - m.per_cell_cap;
-      if (over_budget || excess > 0) {
-        // Over budget the groups gather across cells; under it each cell's are merged now.
-        std::vector<Group>& groups = over_budget ? candidates : in_cell;
+      if (over_budget) {
+        cell_groups(s, keys, c, c_end, candidates);
+      } else if (excess > 0) {
         in_cell.clear();
-        for (std::size_t g = c; g != c_end;) {
-          std::size_t g_end = g + 1;
-          // Diameter and density are one class's in practice; clusters of other bits (sorted
-          // apart by the grain hash, or split here on a collision) merge apart, as one group
-          // could not conserve both weight and mass.
-          while (g_end != c_end && keys[g_end].same_velocity_cell(keys[g]) &&
-                 same_grain(s, keys[g_end].slot, keys[g].slot))
-            ++g_end;
-          if (g_end - g >= 3) groups.push_back(Group{g, g_end});
-          g = g_end;
-        }
-        if (!over_budget) {
-          largest_first(in_cell);
-          long left = excess;
-          for (std::size_t k = 0; k < in_cell.size() && left > 0; ++k) {
-            merge(in_cell[k]);
-            left -= long(in_cell[k].size()) - 2;
-          }
+        cell_groups(s, keys, c, c_end, in_cell);
+        largest_first(in_cell);
+        long left = excess;
+        for (std::size_t k = 0; k < in_cell.size() && left > 0; ++k) {
+          merge(in_cell[k]);
+          left -= long(in_cell[k].size()) - 2;
         }
       }
       c = c_end;

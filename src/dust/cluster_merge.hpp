@@ -8,13 +8,12 @@
 // (size class, state) are conserved exactly up to rounding; so is mass (clusters of different
 // diameter or density bits are never grouped).
 //
-// Contract: serial, deterministic given the rng state and the store's slot order, the same
-// for any thread count. Tracers (weight 0) and clusters on the bed (state bed) are never
+// Contract: serial, and a function of the store's clusters (not of their slot order) and the
+// draws' key: every draw is keyed (random_streams.hpp, merging), groups are sorted by their
+// members' keys and ids, and sums run over a group in id order; the same for any thread count. Tracers (weight 0) and clusters on the bed (state bed) are never
 // touched; neither are clusters with a non-finite position or velocity. The store's other
 // clusters keep their slot order; merged clusters are appended after them, with fresh ids.
 #pragma once
-
-#include <boost/random/mersenne_twister.hpp>
 
 #include "dustwake/cluster_store.hpp"
 #include "dustwake/dust_settings.hpp"
@@ -23,6 +22,12 @@ namespace dustwake::dust {
 
 /// The settings are the case's [dust.merge] table (dustwake/dust_settings.hpp).
 using MergeSettings = dustwake::MergeSettings;
+
+/// The key of one merge call's draws: the run seed and the step (random_streams.hpp).
+struct MergeDraws {
+  std::uint64_t run_seed = 0;
+  std::uint64_t step = 0;
+};
 
 struct MergeStatistics {
   long passes = 0;           ///< sorting sweeps over the store (0: nothing could need merging)
@@ -47,11 +52,11 @@ long count_mergeable(const ClusterStore& s);
 /// vertical cells are octaves of the height above the soil surface `surface_m` (SPEC 0) from
 /// 0.1 mm (as many octaves a cell as the sweep's edge factor), since its grains hop within
 /// millimetres to centimetres of the bed.
-/// Each sweep draws fresh grid origins (six uniform fractions of a cell) from `rng`, and one
-/// direction per merged group.
+/// Each sweep draws fresh grid origins (six uniform fractions of a cell) keyed by (step,
+/// sweep), and each merged group its direction keyed by (its smallest id, step, sweep).
 /// @pre m.cell_size_m > 0, m.velocity_bin_mps > 0, m.per_cell_cap >= 2, m.budget >= 0.
 /// @post merged clusters: origin merged, birth_time = time_s, history 0, site -1.
 MergeStatistics merge_clusters(ClusterStore& s, const MergeSettings& m, double time_s,
-                               boost::random::mt19937_64& rng, double surface_m = 0.0);
+                               const MergeDraws& draws, double surface_m = 0.0);
 
 }  // namespace dustwake::dust

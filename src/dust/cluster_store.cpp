@@ -1,4 +1,4 @@
-// ClusterStore: appending and compacting the structure of arrays.
+// ClusterStore: appending, compacting and reordering the structure of arrays.
 #include "dustwake/cluster_store.hpp"
 
 #include "dust/grain_physics.hpp"
@@ -18,7 +18,28 @@ void keep_only(std::vector<T>& v, const std::vector<char>& keep) {
   v.resize(out);
 }
 
+template <typename T>
+void take_from(std::vector<T>& v, const std::vector<std::size_t>& from) {
+  std::vector<T> out;
+  out.reserve(v.size());
+  for (std::size_t i : from) out.push_back(v[i]);
+  v.swap(out);
+}
+
 }  // namespace
+
+template <class F>
+void ClusterStore::for_each_array(F&& f) {
+  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &vx1, &vy1, &vz1, &vx2, &vy2, &vz2, &tu, &tv, &tw,
+                  &flight_s, &flight_m, &relift_vx, &relift_vy, &diameter, &density, &weight, &birth_time})
+    f(*v);
+  f(history);
+  f(state);
+  f(origin);
+  f(id);
+  f(size_class);
+  f(site);
+}
 
 std::size_t ClusterStore::add(double px, double py, double pz, double diameter_m,
                               double density_kg_m3, double w, ClusterState s, ClusterOrigin o,
@@ -69,15 +90,11 @@ void ClusterStore::check_lengths() const {
 }
 
 void ClusterStore::compact(const std::vector<char>& keep) {
-  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &vx1, &vy1, &vz1, &vx2, &vy2, &vz2, &tu, &tv, &tw,
-                  &flight_s, &flight_m, &relift_vx, &relift_vy, &diameter, &density, &weight, &birth_time})
-    keep_only(*v, keep);
-  keep_only(history, keep);
-  keep_only(state, keep);
-  keep_only(origin, keep);
-  keep_only(id, keep);
-  keep_only(size_class, keep);
-  keep_only(site, keep);
+  for_each_array([&](auto& v) { keep_only(v, keep); });
+}
+
+void ClusterStore::reorder(const std::vector<std::size_t>& from) {
+  for_each_array([&](auto& v) { take_from(v, from); });
 }
 
 double ClusterStore::mass(std::size_t i) const {

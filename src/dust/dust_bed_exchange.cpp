@@ -1,9 +1,11 @@
 // The bed's side of an impact: ejecta mass taken from the ground cell under it (its erodible
 // column, then, with mass weights, the clusters resting there), grains given back, and the
-// mass per cell for the erosion map (BedChangeMap).
+// mass per cell for the erosion map (BedChangeMap). Sums over clusters run in id order
+// (id_order.hpp).
 #include <algorithm>
 
 #include "dust/dust_cloud_impl.hpp"
+#include "dust/id_order.hpp"
 
 namespace dustwake {
 
@@ -21,11 +23,11 @@ double DustCloud::Impl::take_from_bed(double x, double y, int cls, double kg) {
   ClusterStore& s = cloud.store;
   if (!resting_index_built) {
     resting_by_cell.clear();
-    for (std::size_t i = 0; i < s.size(); ++i)
-      if (is_resting(s.state[i]) && s.weight[i] > 0.0) {
-        const long ci = reservoir.cell_at(s.x[i], s.y[i]);
-        if (ci >= 0) resting_by_cell[ci * long(cloud.classes.size()) + s.size_class[i]].push_back(i);
-      }
+    dust::for_each_by_id(s, [&](std::size_t i) {
+      if (!is_resting(s.state[i]) || !(s.weight[i] > 0.0)) return;
+      const long ci = reservoir.cell_at(s.x[i], s.y[i]);
+      if (ci >= 0) resting_by_cell[ci * long(cloud.classes.size()) + s.size_class[i]].push_back(i);
+    });
     resting_index_built = true;
   }
   auto it = resting_by_cell.find(cell * long(cloud.classes.size()) + cls);
@@ -55,11 +57,12 @@ std::vector<double> DustCloud::Impl::cell_masses() const {
   std::vector<CompensatedSum> sum(std::size_t(n * n));
   for (long cell = 0; cell < n * n; ++cell) sum[std::size_t(cell)].add(reservoir.cell_kg(cell));
   const ClusterStore& s = cloud.store;
-  for (std::size_t i = 0; i < s.size() && n > 0; ++i) {
-    if (!is_resting(s.state[i])) continue;
-    const long cell = reservoir.cell_at(s.x[i], s.y[i]);
-    if (cell >= 0) sum[std::size_t(cell)].add(s.mass(i));
-  }
+  if (n > 0)
+    dust::for_each_by_id(s, [&](std::size_t i) {
+      if (!is_resting(s.state[i])) return;
+      const long cell = reservoir.cell_at(s.x[i], s.y[i]);
+      if (cell >= 0) sum[std::size_t(cell)].add(s.mass(i));
+    });
   std::vector<double> kg(sum.size());
   for (std::size_t k = 0; k < sum.size(); ++k) kg[k] = sum[k].value();
   return kg;

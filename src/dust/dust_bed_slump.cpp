@@ -7,6 +7,7 @@
 
 #include "dust/bed_slump.hpp"
 #include "dust/dust_cloud_impl.hpp"
+#include "dust/id_order.hpp"
 
 namespace dustwake {
 
@@ -38,7 +39,7 @@ void move_in_proportion(std::vector<double>& kg_by_class, std::size_t classes, l
 }  // namespace
 
 // What the cells can give, kg per cell and class: the erodible column and, with mass weights,
-// the clusters resting there (the bed's column too; ground_reservoir.hpp).
+// the clusters resting there (the bed's column too; ground_reservoir.hpp), summed in id order.
 std::vector<double> DustCloud::Impl::erodible_by_class() const {
   const std::size_t classes = cloud.classes.size();
   const long cells = reservoir.cells_per_side() * reservoir.cells_per_side();
@@ -48,10 +49,10 @@ std::vector<double> DustCloud::Impl::erodible_by_class() const {
       sum[std::size_t(cell) * classes + k].add(reservoir.available_kg(cell, int(k)));
   const ClusterStore& s = cloud.store;
   if (c.dust->bed->weights == BedWeights::mass)
-    for (std::size_t i = 0; i < s.size(); ++i) {
+    dust::for_each_by_id(s, [&](std::size_t i) {
       const long cell = is_resting(s.state[i]) ? reservoir.cell_at(s.x[i], s.y[i]) : -1;
       if (cell >= 0) sum[std::size_t(cell) * classes + std::size_t(s.size_class[i])].add(s.mass(i));
-    }
+    });
   std::vector<double> kg(sum.size());
   for (std::size_t k = 0; k < sum.size(); ++k) kg[k] = sum[k].value();
   return kg;

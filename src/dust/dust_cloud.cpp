@@ -4,12 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <numeric>
+#include <random>
 #include <string>
 
 #include "dust/cluster_merge.hpp"
 #include "dust/dust_cloud_impl.hpp"
-#include "dust/random_streams.hpp"
+#include "dust/id_order.hpp"
 #include "core/state_archive.hpp"
 
 namespace dustwake {
@@ -18,10 +19,7 @@ using dust::CompensatedSum;
 
 DustCloud::Impl::Impl(const Case& cs)
     : c(cs), cloud(dust::lay_out_cloud(cs)), delta(cs.bl_thickness_m()),
-      surface(cs.dust->surface_height_m()),
-      turbulence_rng(dust::stream_seed(cs.run.seed, dust::RandomStream::turbulence)),
-      bombardment_rng(dust::stream_seed(cs.run.seed, dust::RandomStream::bombardment)),
-      merging_rng(dust::stream_seed(cs.run.seed, dust::RandomStream::merging)) {
+      surface(cs.dust->surface_height_m()) {
   first_mobilised.assign(cloud.classes.size(), -1.0);
   closest_lift_off.assign(cloud.classes.size(), -1.0);
   exited_weight.assign(cloud.classes.size(), 0.0);
@@ -51,7 +49,8 @@ DustCloud::Impl::Impl(const Case& cs)
 }
 
 // Everything a step changes (dustwake/state.hpp); the layout, classes and settings come
-// from the case. The random engines go as Boost.Random's own text form of their state.
+// from the case. The random draws are keyed by the seed, ids and step (keyed_random.hpp), so
+// they hold no state of their own.
 template <class Archive>
 void DustCloud::Impl::transfer_state(Archive& a) {
   a.tag("DUST");
@@ -63,10 +62,6 @@ void DustCloud::Impl::transfer_state(Archive& a) {
   a(t, step_index, counters.entrainments, counters.depositions, counters.exits, counters.impacts,
     counters.rebounds, counters.ejections, counters.returned_to_bed, counters.merges,
     counters.merged_away, exited_kg, exited_weight, first_mobilised, closest_lift_off);
-  transfer_text(a, turbulence_rng);
-  transfer_text(a, bombardment_rng);
-  transfer_text(a, merging_rng);
-  transfer_text(a, normal);
   const std::size_t cells = reservoir.cells_times_classes();
   a.tag("BED_");
   a(reservoir);
@@ -92,26 +87,6 @@ void DustCloud::Impl::transfer_state(Archive& a) {
     resting_index_built = false;
   }
 }
-template <class Archive, class Engine>
-void DustCloud::Impl::transfer_text(Archive& a, Engine& engine) {
-  std::string text;
-  if constexpr (Archive::saving) {
-    std::ostringstream out;
-    out << engine;
-    text = out.str();
-  }
-  a(text);
-  if constexpr (!Archive::saving) {
-    // Boost's reader sets failbit at the end of the text even when it read it all, so the
-    // check is that the engine writes back the text it was read from.
-    std::istringstream in(text);
-    in >> engine;
-    std::ostringstream back;
-    back << engine;
-    if (back.str() != text) throw StateError("dust state: a random stream's state is damaged");
-  }
-}
-
 DustCloud::DustCloud(const Case& c) {
   if (!c.dust) throw CaseError("DustCloud needs a case with a [dust] table");
   impl_ = std::make_unique<Impl>(c);
@@ -131,6 +106,15 @@ void DustCloud::load_state(const std::string& bytes) {
   core::load_all_or_nothing(*impl_, bytes, save_state(), "dust state");
 }
 const ClusterStore& DustCloud::clusters() const { return impl_->cloud.store; }
+
+void DustCloud::permute_slots(std::uint64_t seed) {
+  ClusterStore& s = impl_->cloud.store;
+  std::vector<std::size_t> from(s.size());
+  std::iota(from.begin(), from.end(), std::size_t(0));
+  std::shuffle(from.begin(), from.end(), std::mt19937_64(seed));
+  s.reorder(from);
+  impl_->resting_index_built = false;
+}
 const std::vector<SizeClass>& DustCloud::size_classes() const { return impl_->cloud.classes; }
 const DustCounters& DustCloud::counters() const { return impl_->counters; }
 double DustCloud::bl_thickness_m() const { return impl_->delta; }
@@ -156,9 +140,17 @@ GrainStressMap DustCloud::grain_borne_stress() const {
 const std::vector<double>& DustCloud::flux_gate_step_kg() const { return impl_->gates.step_kg(); }
 const std::vector<double>& DustCloud::flux_gate_widths_m() const { return impl_->gates.widths_m(); }
 
-void DustCloud::add_event_callback(EventMask mask, EventCallback callback) {
+std::size_t DustCloud::add_event_callback(EventMask mask, EventCallback callback) {
   impl_->callbacks.emplace_back(mask, std::move(callback));
   impl_->wanted |= mask;
+  return impl_->callbacks.size() - 1;
+}
+
+void DustCloud::set_event_callback_mask(std::size_t callback, EventMask mask) {
+  Impl& m = *impl_;
+  m.callbacks.at(callback).first = mask;
+  m.wanted = 0;
+  for (const auto& c : m.callbacks) m.wanted |= c.first;
 }
 
 // One step (dust_cloud.hpp): the carrier's velocity, the turbulence, every cluster's
@@ -229,22 +221,22 @@ void DustCloud::Impl::process_impacts(dust::ImpactQueue& queue, double dt) {
 }
 
 // Exits, at the step's end, over every cluster (those born this step included), and the
-// clusters emptied into the bed.
+// clusters emptied into the bed; the ledger's sums in id order (id_order.hpp).
 void DustCloud::Impl::remove_exits(double dt) {
   ClusterStore& s = cloud.store;
   std::vector<char> keep(s.size(), 1);
   bool any_exit = !absorbed.empty();
   for (std::size_t i : absorbed) keep[i] = 0;  // their grains are in the bed's store now
   absorbed.clear();
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (!keep[i] || !outside(s.x[i], s.y[i], s.z[i])) continue;
+  dust::for_each_by_id(s, [&](std::size_t i) {
+    if (!keep[i] || !outside(s.x[i], s.y[i], s.z[i])) return;
     ++counters.exits;
     emit(EventKind::exit, t + dt, i);
     exited_kg.add(s.mass(i));
     exited_weight[std::size_t(s.size_class[i])] += s.weight[i];
     keep[i] = 0;
     any_exit = true;
-  }
+  });
   if (any_exit) s.compact(keep);
 }
 
@@ -252,7 +244,8 @@ void DustCloud::Impl::remove_exits(double dt) {
 // number of groups merged, weight the clusters removed.
 void DustCloud::Impl::merge_to_budget() {
   if (!merge) return;
-  const dust::MergeStatistics ms = dust::merge_clusters(cloud.store, *merge, t, merging_rng, surface);
+  const dust::MergeStatistics ms =
+      dust::merge_clusters(cloud.store, *merge, t, dust::MergeDraws{c.run.seed, step_index}, surface);
   if (ms.groups == 0) return;
   counters.merges += ms.groups;
   counters.merged_away += ms.clusters_before - ms.clusters_after;

@@ -15,8 +15,6 @@
 #include <utility>
 #include <vector>
 
-#include <boost/random/mersenne_twister.hpp>
-#include <boost/random/normal_distribution.hpp>
 #include <boost/random/uniform_01.hpp>
 
 #include "dust/bed_layout.hpp"
@@ -25,6 +23,7 @@
 #include "dust/grain_borne_stress.hpp"
 #include "dust/flux_gates.hpp"
 #include "dust/ground_reservoir.hpp"
+#include "dust/keyed_random.hpp"
 #include "dust/langevin_turbulence.hpp"
 #include "dust/splash_energy.hpp"
 #include "dustwake/dust_cloud.hpp"
@@ -67,10 +66,9 @@ struct DustCloud::Impl {
   std::vector<double> initial_cell_kg;  // the bed's mass per ground cell at t = 0 (BedChangeMap)
   std::vector<double> first_mobilised;  // per class, -1 until the first lift-off
   std::vector<double> closest_lift_off;  // per class, m, -1 until the first lift-off
-  boost::random::mt19937_64 turbulence_rng;
-  boost::random::mt19937_64 bombardment_rng;
-  boost::random::mt19937_64 merging_rng;
-  boost::random::normal_distribution<double> normal{0.0, 1.0};
+  // The draws of the impact being processed, keyed by (impacting cluster id, step, its
+  // impact count in the step): set by process_impact, so no order of impacts enters.
+  dust::KeyedBits impact_draws;
   dust::GroundReservoir reservoir;
   dust::LangevinParameters langevin;
   // [dust.merge], or its defaults in cluster mode: each impact there spawns several clusters,
@@ -90,7 +88,7 @@ struct DustCloud::Impl {
   std::unordered_map<long, std::vector<std::size_t>> resting_by_cell;
   bool resting_index_built = false;
   // [dust.coupling] (dust_coupling.cpp): the cells' stress, and this step's per-slot drag
-  // momentum gains (kg m/s) and cells, summed in slot order after the parallel transport.
+  // momentum gains (kg m/s) and cells, summed in id order after the parallel transport.
   std::optional<dust::GrainBorneStress> stress;
   std::vector<double> gain_x, gain_y;
   std::vector<long> gain_cell;
@@ -110,14 +108,12 @@ struct DustCloud::Impl {
   // Everything a step changes (dustwake/state.hpp), saved or loaded (dust_cloud.cpp).
   template <class Archive>
   void transfer_state(Archive& a);
-  template <class Archive, class Engine>
-  static void transfer_text(Archive& a, Engine& engine);
 
   // The stages of one step, in the order DustCloud::step runs them.
   void sample_air(const AirVelocity& air);     // the carrier's velocity where it is needed
   void draw_turbulence();                      // zeta of Eq. 17 for boundary-layer clusters
   void transport(double dt);                   // every cluster, in parallel
-  void sum_grain_stress();                     // [dust.coupling]: per cell, in slot order
+  void sum_grain_stress();                     // [dust.coupling]: per cell, in id order
   dust::ImpactQueue record_lift_offs();        // events of the transport, in slot order
   void process_impacts(dust::ImpactQueue& queue, double dt);  // in time order
   void remove_exits(double dt);
@@ -197,9 +193,9 @@ struct DustCloud::Impl {
 
   // zeta of paper Eq. 17: a standard normal variate truncated to [-1, 1] (SPEC 2), by
   // rejection (accepts 68% of draws).
-  double truncated_normal() {
+  static double truncated_normal(dust::KeyedNormals& normal) {
     for (;;) {
-      const double z = normal(turbulence_rng);
+      const double z = normal();
       if (z >= -1.0 && z <= 1.0) return z;
     }
   }
@@ -207,9 +203,15 @@ struct DustCloud::Impl {
   static int clusters_per_impact(const BombardmentSettings& b) {
     return b.spawning == EjectaSpawning::sigma_points ? 4 : b.ejecta_clusters;
   }
-  double uniform() { return boost::random::uniform_01<double>()(bombardment_rng); }
-  // SPEC 5: the ejecta's velocities by Box-Muller from Boost.Random uniforms.
-  double standard_normal() { return dust::box_muller(1.0 - uniform(), uniform()); }
+  // The impact's next uniform in [0, 1) (Boost.Random's uniform_01 on its keyed words).
+  double uniform() { return boost::random::uniform_01<double>()(impact_draws); }
+  // SPEC 5: the ejecta's velocities by Box-Muller from the impact's uniforms, drawn in a
+  // stated order (a function's arguments are evaluated in an order the compiler chooses).
+  double standard_normal() {
+    const double u1 = 1.0 - uniform();
+    const double u2 = uniform();
+    return dust::box_muller(u1, u2);
+  }
 
   bool outside(double x, double y, double z) const {
     const double hw = cloud.half_width_m;

@@ -1,11 +1,12 @@
 // The near-ground coupling's stages of DustCloud::step ([dust.coupling]; grain_borne_stress.hpp):
 // the reduced u* a cluster feels, the per-slot drag momentum gains of the parallel transport,
-// their sum per cell in slot order, and the step's close. Also the surface u* the run reports
+// their sum per cell in id order, and the step's close. Also the surface u* the run reports
 // and lift-off's n_held per class (lift_off_rate.hpp).
 #include <cmath>
 
 #include "dust/dust_cloud_impl.hpp"
 #include "dust/grain_physics.hpp"
+#include "dust/id_order.hpp"
 #include "dust/lift_off_rate.hpp"
 
 namespace dustwake {
@@ -37,7 +38,7 @@ double DustCloud::Impl::coupling_scale(std::size_t i, const double* U, double u_
 
 // The kernel's part: m w (V_after - V_before) in x and y of a cluster that started the step
 // below delta + the saltation height, by drag alone (gravity is vertical, the ground's
-// impulse comes after). Written per slot; sum_grain_stress adds them up in slot order.
+// impulse comes after). Written per slot; sum_grain_stress adds them up in id order.
 void DustCloud::Impl::record_drag_gain(std::size_t i, const Vec3& V, double x0, double y0,
                                        double z0) {
   if (!stress || !(z0 < delta + c.dust->coupling->saltation_height_m)) return;
@@ -59,19 +60,20 @@ void DustCloud::Impl::add_flight_gain(std::size_t j, double x0, double y0, doubl
   stress->add(cell, m * (s.vx[j] - v0[0]), m * (s.vy[j] - v0[1]));
 }
 
-// In slot order, so that the sums do not depend on the thread count.
+// In id order (id_order.hpp), so that the sums depend on neither the thread count nor the
+// order of the slots.
 void DustCloud::Impl::sum_grain_stress() {
-  if (stress)
-    for (std::size_t i = 0; i < gain_cell.size(); ++i)
-      if (gain_cell[i] >= 0) stress->add(gain_cell[i], gain_x[i], gain_y[i]);
-  if (!track_surface_ustar) return;
+  if (!stress && !track_surface_ustar) return;
   double sum = 0.0;
   std::size_t n = 0;
-  for (double u : ustar_seen)
-    if (!std::isnan(u)) {
-      sum += u;
+  dust::for_each_by_id(cloud.store, [&](std::size_t i) {
+    if (stress && gain_cell[i] >= 0) stress->add(gain_cell[i], gain_x[i], gain_y[i]);
+    if (track_surface_ustar && !std::isnan(ustar_seen[i])) {
+      sum += ustar_seen[i];
       ++n;
     }
+  });
+  if (!track_surface_ustar) return;
   surface_ustar = n > 0 ? sum / double(n) : std::numeric_limits<double>::quiet_NaN();
 }
 

@@ -24,6 +24,8 @@ void DustCloud::Impl::process_impact(const dust::PendingImpact& hit, double dt,
   const std::size_t j = hit.slot;
   const double time = t + hit.s;
   ++counters.impacts;
+  impact_draws = dust::KeyedBits(c.run.seed, dust::RandomStream::bombardment, hit.id, step_index,
+                                 std::uint64_t(hit.count));
   const DustSettings& ds = *c.dust;
   if (!ds.bombardment) {
     emit(EventKind::impact, time, j);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "dust/dust_cloud_impl.hpp"
+#include "dust/id_order.hpp"
 
 namespace dustwake {
 
@@ -102,15 +103,15 @@ MassLedger DustCloud::ledger() const {
   CompensatedSum mobilised, bed, deposited, resting;
   bed.add(m.reservoir.total_kg());
   resting.add(m.reservoir.total_kg());
-  for (std::size_t i = 0; i < s.size(); ++i) {
+  dust::for_each_by_id(s, [&](std::size_t i) {  // id order: the same for any slot order
     const double kg = s.mass(i);
     if (is_mobilised(s.state[i])) {
       mobilised.add(kg);
-      continue;
+      return;
     }
     (s.state[i] == ClusterState::bed ? bed : deposited).add(kg);
     resting.add(kg);
-  }
+  });
   l.mobilised_kg = mobilised.value();
   l.bed_kg = bed.value();
   l.deposited_kg = deposited.value();

@@ -46,7 +46,8 @@ void DustCloud::Impl::sample_air(const AirVelocity& air) {
   if (count > 0) air(points.data(), count, flow.data());
 }
 
-// Turbulent fluctuations for the clusters inside the boundary layer, drawn in slot order.
+// Turbulent fluctuations for the clusters inside the boundary layer, each cluster's three
+// keyed by (its id, the step), so that no slot order enters.
 void DustCloud::Impl::draw_turbulence() {
   const ClusterStore& s = cloud.store;
   const std::size_t n = s.size();
@@ -56,7 +57,8 @@ void DustCloud::Impl::draw_turbulence() {
   for (std::size_t i = 0; i < n; ++i)
     if (s.state[i] == ClusterState::boundary_layer) {
       draw_of[i] = long(zeta.size());
-      for (int k = 0; k < 3; ++k) zeta.push_back(truncated_normal());
+      dust::KeyedNormals normal(c.run.seed, dust::RandomStream::turbulence, s.id[i], step_index);
+      for (int k = 0; k < 3; ++k) zeta.push_back(truncated_normal(normal));
     }
 }
 

@@ -1,5 +1,9 @@
-// Seeds of the independent random streams of a run, all derived from run.seed, so that adding
-// draws to one stream (a new turbulence model, more bombardment) never shifts another.
+// The independent random streams of a run, all derived from run.seed, so that adding draws
+// to one stream (a new turbulence model, more bombardment) never shifts another. The dust's
+// streams are keyed (dust/keyed_random.hpp): each draw is Philox4x64-10 at key (run seed,
+// stream) and a counter of cluster id, step and event, so the dust depends on run.seed only,
+// not on the order in which clusters are visited. Only the bed's layout, drawn once at
+// construction, takes a serial engine seeded by stream_seed().
 #pragma once
 
 #include <cstdint>
@@ -7,12 +11,13 @@
 namespace dustwake::dust {
 
 enum class RandomStream : std::uint64_t {
-  bed = 1,
-  turbulence = 2,  // the paper's Eq. 17, drawn in slot order
-  bombardment = 3,
-  merging = 4,
-  langevin = 5,  // keyed by cluster id and step (dust/keyed_random.hpp)
-  lift_off = 6,  // dust.lift_off = "rate": keyed by cluster id and step
+  bed = 1,          // the bed's layout (bed_layout.cpp): serial, once, before any step
+  turbulence = 2,   // the paper's Eq. 17: keyed by (cluster id, step)
+  bombardment = 3,  // an impact's draws: keyed by (impacting cluster id, step, impact count)
+  merging = 4,      // a merge sweep's grid shifts by (step, sweep), a group's direction by
+                    // (its smallest cluster id, step, sweep)
+  langevin = 5,     // keyed by (cluster id, step)
+  lift_off = 6,     // dust.lift_off = "rate": keyed by (cluster id, step)
 };
 
 /// SplitMix64 finaliser (Steele, Lea & Flood 2014) of the run seed and the stream: well-mixed,

@@ -6,7 +6,10 @@
 #include <cstdint>
 #include <cstdio>
 #include <stdexcept>
+#include <utility>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "dustwake/version.hpp"
 #include "io/atomic_file.hpp"
@@ -18,48 +21,45 @@
 namespace dustwake::io {
 namespace {
 
+using nlohmann::ordered_json;
+
 // Profiles from this station outward show the developed wall jet whose height is reported.
 constexpr double kWallJetFrom = 1.5;
 
-JsonValue rotor_json(const RotorSpec& spec, const RotorResult& r, double trim_collective_deg) {
-  JsonValue j = JsonValue::object();
-  j["name"] = spec.name;
-  j["thrust_N"] = r.thrust_N;
-  j["CT"] = r.CT;
-  j["power_W"] = r.power_W;
-  j["induced_power_W"] = r.induced_power_W;
-  j["profile_power_W"] = r.profile_power_W;
-  j["collective_deg"] = r.collective_deg;
-  j["induced_power_factor"] = r.induced_power_factor;
-  j["trim_collective_deg"] = trim_collective_deg;
-  return j;
+ordered_json rotor_json(const RotorSpec& spec, const RotorResult& r, double trim_collective_deg) {
+  return {{"name", spec.name},
+          {"thrust_N", r.thrust_N},
+          {"CT", r.CT},
+          {"power_W", r.power_W},
+          {"induced_power_W", r.induced_power_W},
+          {"profile_power_W", r.profile_power_W},
+          {"collective_deg", r.collective_deg},
+          {"induced_power_factor", r.induced_power_factor},
+          {"trim_collective_deg", trim_collective_deg}};
 }
 
-JsonValue groundwash_json(const GroundwashResult& g) {
-  JsonValue j = JsonValue::object();
-  j["max_mean_speed_mps"] = g.max_mean_speed_mps;
-  j["r_of_max_over_R"] = g.r_of_max_over_R;
-  j["under_hub_max_mps"] = g.under_hub_max_mps;
-  j["azimuthal_max_radial_mps"] = g.azimuthal_max_radial_mps;
-  j["r_of_azimuthal_max_over_R"] = g.r_of_azimuthal_max_over_R;
-  j["max_instant_speed_mps"] = g.max_instant_speed_mps;
-  j["r_of_max_instant_over_R"] = g.r_of_max_instant_over_R;
-  j["bl_thickness_m"] = g.bl_thickness_m;
-  j["averaged_turns"] = g.averaged_turns;
-  return j;
+ordered_json groundwash_json(const GroundwashResult& g) {
+  return {{"max_mean_speed_mps", g.max_mean_speed_mps},
+          {"r_of_max_over_R", g.r_of_max_over_R},
+          {"under_hub_max_mps", g.under_hub_max_mps},
+          {"azimuthal_max_radial_mps", g.azimuthal_max_radial_mps},
+          {"r_of_azimuthal_max_over_R", g.r_of_azimuthal_max_over_R},
+          {"max_instant_speed_mps", g.max_instant_speed_mps},
+          {"r_of_max_instant_over_R", g.r_of_max_instant_over_R},
+          {"bl_thickness_m", g.bl_thickness_m},
+          {"averaged_turns", g.averaged_turns}};
 }
 
-JsonValue ground_effect_json(const GroundEffectResult& ge) {
-  JsonValue a = JsonValue::array();
-  for (const GroundEffectPoint& p : ge.points) {
-    JsonValue& j = a.push_back(JsonValue::object());
-    j["z_over_R"] = p.z_over_R;
-    j["thrust_ratio_constant_power"] = p.thrust_ratio_constant_power;
-    j["thrust_ratio_constant_power_standard_error"] = p.thrust_ratio_constant_power_standard_error;
-    j["thrust_ratio_constant_collective"] = p.thrust_ratio_constant_collective;
-    j["cheeseman_bennett"] = p.cheeseman_bennett;
-    j["relative_difference_constant_power"] = p.relative_difference_constant_power;
-  }
+ordered_json ground_effect_json(const GroundEffectResult& ge) {
+  ordered_json a = ordered_json::array();
+  for (const GroundEffectPoint& p : ge.points)
+    a.push_back({{"z_over_R", p.z_over_R},
+                 {"thrust_ratio_constant_power", p.thrust_ratio_constant_power},
+                 {"thrust_ratio_constant_power_standard_error",
+                  p.thrust_ratio_constant_power_standard_error},
+                 {"thrust_ratio_constant_collective", p.thrust_ratio_constant_collective},
+                 {"cheeseman_bennett", p.cheeseman_bennett},
+                 {"relative_difference_constant_power", p.relative_difference_constant_power}});
   return a;
 }
 
@@ -106,16 +106,10 @@ PolyData wake_polydata(const std::vector<FilamentSnapshot>& wake) {
 
 constexpr double kMicro = 1e-6;
 
-JsonValue number_array(const std::vector<double>& v) {
-  JsonValue a = JsonValue::array();
-  for (double x : v) a.push_back(x);
-  return a;
-}
-
 // The erosion map's extremes (bed_change.csv has every cell): the deepest lowering and the
 // highest rise of the bed's surface, m, both >= 0, and the mass the losing cells lost and the
 // gaining cells gained, kg.
-JsonValue bed_change_json(const BedChangeMap& b) {
+ordered_json bed_change_json(const BedChangeMap& b) {
   double erosion = 0.0, deposit = 0.0, lost = 0.0, gained = 0.0;
   for (std::size_t k = 0; k < b.now_kg.size(); ++k) {
     const double dz = b.surface_change_m(k), dm = b.now_kg[k] - b.initial_kg[k];
@@ -123,14 +117,9 @@ JsonValue bed_change_json(const BedChangeMap& b) {
     deposit = std::max(deposit, dz);
     (dm < 0.0 ? lost : gained) += std::abs(dm);
   }
-  JsonValue j = JsonValue::object();
-  j["cells_per_side"] = b.cells_per_side;
-  j["cell_m"] = b.cell_m;
-  j["max_erosion_m"] = erosion;
-  j["max_deposit_m"] = deposit;
-  j["eroded_kg"] = lost;
-  j["gained_kg"] = gained;
-  return j;
+  return {{"cells_per_side", b.cells_per_side}, {"cell_m", b.cell_m},
+          {"max_erosion_m", erosion}, {"max_deposit_m", deposit},
+          {"eroded_kg", lost}, {"gained_kg", gained}};
 }
 
 // bed_change.csv: every ground cell's centre, its mass per area at the start and the end, and
@@ -149,134 +138,122 @@ std::string bed_change_csv(const BedChangeMap& b) {
 
 // summary.json "dust.bombardment": the splash model and the paper's open points (SPEC 5
 // (a)-(c)) the run used, so that its output says which.
-JsonValue bombardment_json(const BombardmentSettings& b) {
-  JsonValue j = JsonValue::object();
-  j["mode"] = b.mode == BombardmentMode::particle ? "particle" : "cluster";
-  j["splash"] = b.splash == SplashModel::paper ? "paper" : "energy";
-  j["impactor"] = b.impactor == ImpactorRole::shares ? "shares" : "rebounds";
-  j["stopped_impactor"] = b.stopped_impactor == StoppedImpactor::surface ? "surface" : "bed";
-  j["ejecta_rounding"] =
-      b.ejecta_rounding == EjectaRounding::stochastic ? "stochastic" : "truncate";
-  return j;
+ordered_json bombardment_json(const BombardmentSettings& b) {
+  return {{"mode", b.mode == BombardmentMode::particle ? "particle" : "cluster"},
+          {"splash", b.splash == SplashModel::paper ? "paper" : "energy"},
+          {"impactor", b.impactor == ImpactorRole::shares ? "shares" : "rebounds"},
+          {"stopped_impactor", b.stopped_impactor == StoppedImpactor::surface ? "surface" : "bed"},
+          {"ejecta_rounding",
+           b.ejecta_rounding == EjectaRounding::stochastic ? "stochastic" : "truncate"}};
 }
 
-JsonValue dust_json(const Case& c, const DustResult& d) {
-  JsonValue j = JsonValue::object();
-  j["mobilised_fraction"] = d.mobilised_fraction;
-  j["first_mobilised_s"] = d.first_mobilised_s;
-  j["live_clusters"] = d.live_clusters;
-  j["max_speed_mps"] = d.max_speed_mps;
-  j["entrainments"] = d.counters.entrainments;
-  j["depositions"] = d.counters.depositions;
-  j["exits"] = d.counters.exits;
-  j["represented_grains"] = d.represented_grains;
-  j["mobilised_clusters"] = d.mobilised_clusters;
-  j["max_live_clusters"] = d.max_live_clusters;
-  j["returned_to_bed"] = d.counters.returned_to_bed;
-  JsonValue& merge = j["merge"] = JsonValue::object();
-  merge["groups"] = d.counters.merges;
-  merge["clusters_removed"] = d.counters.merged_away;
-  if (d.velocity_grid_nodes > 0) {
-    JsonValue& grid = j["velocity_grid"] = JsonValue::object();
-    grid["nodes"] = d.velocity_grid_nodes;
-    grid["refreshes"] = d.velocity_grid_refreshes;
-  }
+ordered_json dust_json(const Case& c, const DustResult& d) {
+  ordered_json j = {{"mobilised_fraction", d.mobilised_fraction},
+                    {"first_mobilised_s", d.first_mobilised_s},
+                    {"live_clusters", d.live_clusters},
+                    {"max_speed_mps", d.max_speed_mps},
+                    {"entrainments", d.counters.entrainments},
+                    {"depositions", d.counters.depositions},
+                    {"exits", d.counters.exits},
+                    {"represented_grains", d.represented_grains},
+                    {"mobilised_clusters", d.mobilised_clusters},
+                    {"max_live_clusters", d.max_live_clusters},
+                    {"returned_to_bed", d.counters.returned_to_bed},
+                    {"merge", {{"groups", d.counters.merges},
+                               {"clusters_removed", d.counters.merged_away}}}};
+  if (d.velocity_grid_nodes > 0)
+    j["velocity_grid"] = {{"nodes", d.velocity_grid_nodes},
+                          {"refreshes", d.velocity_grid_refreshes}};
   if (d.bed_change.cells_per_side > 0) j["bed_change"] = bed_change_json(d.bed_change);
   if (d.surface_friction_velocity_mps)
     j["surface_friction_velocity_mps"] = *d.surface_friction_velocity_mps;
   if (d.outer_friction_velocity_mps)
     j["outer_friction_velocity_mps"] = *d.outer_friction_velocity_mps;
-  if (!c.dust->flux_gates.empty()) j["flux_gates"] = number_array(d.flux_gates_last_second);
+  if (!c.dust->flux_gates.empty()) j["flux_gates"] = d.flux_gates_last_second;
   if (c.dust->bombardment) j["bombardment"] = bombardment_json(*c.dust->bombardment);
-  j["output_times_s"] = number_array(c.dust->output_times_s);
-  JsonValue& classes = j["classes"] = JsonValue::array();
-  for (const DustClassResult& k : d.classes) {
-    JsonValue& e = classes.push_back(JsonValue::object());
-    e["diameter_um"] = k.size_class.diameter_m / kMicro;
-    e["density_kg_m3"] = k.size_class.density_kg_m3;
-    e["threshold_friction_velocity_mps"] = k.size_class.threshold_friction_velocity_mps;
-    e["outer_speed_needed_mps"] = k.size_class.outer_speed_needed_mps;
-    e["initial_grains"] = k.size_class.initial_weight;
-    e["mobilised_fraction"] = k.final.mobilised_fraction;
-    e["ever_mobilised_fraction"] = k.final.ever_mobilised_fraction;
-    e["first_mobilised_s"] = k.final.first_mobilised_s;
-    e["closest_lift_off_m"] = k.final.closest_lift_off_m;
-    e["mean_height_m"] = k.final.mean_height_m;
-    e["mean_speed_mps"] = k.final.mean_speed_mps;
-    e["mean_flight_speed_mps"] = k.mean_flight_speed_mps;
-    e["max_speed_mps"] = k.final.max_speed_mps;
-    e["mobilised_fraction_at_output"] = number_array(k.mobilised_fraction_at_output);
-  }
-  JsonValue& hist = j["histograms"] = JsonValue::array();
+  j["output_times_s"] = c.dust->output_times_s;
+  ordered_json& classes = j["classes"] = ordered_json::array();
+  for (const DustClassResult& k : d.classes)
+    classes.push_back({{"diameter_um", k.size_class.diameter_m / kMicro},
+                       {"density_kg_m3", k.size_class.density_kg_m3},
+                       {"threshold_friction_velocity_mps",
+                        k.size_class.threshold_friction_velocity_mps},
+                       {"outer_speed_needed_mps", k.size_class.outer_speed_needed_mps},
+                       {"initial_grains", k.size_class.initial_weight},
+                       {"mobilised_fraction", k.final.mobilised_fraction},
+                       {"ever_mobilised_fraction", k.final.ever_mobilised_fraction},
+                       {"first_mobilised_s", k.final.first_mobilised_s},
+                       {"closest_lift_off_m", k.final.closest_lift_off_m},
+                       {"mean_height_m", k.final.mean_height_m},
+                       {"mean_speed_mps", k.final.mean_speed_mps},
+                       {"mean_flight_speed_mps", k.mean_flight_speed_mps},
+                       {"max_speed_mps", k.final.max_speed_mps},
+                       {"mobilised_fraction_at_output", k.mobilised_fraction_at_output}});
+  ordered_json& hist = j["histograms"] = ordered_json::array();
   for (std::size_t h = 0; h < d.height_histograms.size(); ++h) {
     const DustHistogram& z = d.height_histograms[h];
     const DustHistogram& v = d.speed_histograms[h];
-    JsonValue& e = hist.push_back(JsonValue::object());
-    e["time_s"] = z.time_s;
-    e["size_class"] = z.size_class;
-    e["diameter_um"] = d.classes[std::size_t(z.size_class)].size_class.diameter_m / kMicro;
-    e["height_bin_m"] = z.bin_width;
-    e["height_fraction"] = number_array(z.fraction);
-    e["speed_bin_mps"] = v.bin_width;
-    e["speed_fraction"] = number_array(v.fraction);
+    ordered_json e = {
+        {"time_s", z.time_s},
+        {"size_class", z.size_class},
+        {"diameter_um", d.classes[std::size_t(z.size_class)].size_class.diameter_m / kMicro},
+        {"height_bin_m", z.bin_width},
+        {"height_fraction", z.fraction},
+        {"speed_bin_mps", v.bin_width},
+        {"speed_fraction", v.fraction}};
     if (h < d.mean_speed_histograms.size()) {
-      const DustHistogram& m = d.mean_speed_histograms[h];
-      e["mean_speed_bin_mps"] = m.bin_width;
-      e["mean_speed_fraction"] = number_array(m.fraction);
+      e["mean_speed_bin_mps"] = d.mean_speed_histograms[h].bin_width;
+      e["mean_speed_fraction"] = d.mean_speed_histograms[h].fraction;
     }
+    hist.push_back(std::move(e));
   }
   return j;
 }
 
 // summary.json "visibility": the camera, the view at the end and one entry per view (SPEC 6a).
-JsonValue visibility_json(const Case& c, const std::vector<PilotView>& views) {
+ordered_json visibility_json(const Case& c, const std::vector<PilotView>& views) {
   const VisibilitySettings& v = c.visibility;
-  JsonValue j = JsonValue::object();
-  j["obscured_fraction"] = views.back().obscured_fraction;
-  j["mean_transmittance"] = views.back().mean_transmittance;
-  j["obscured_below_transmittance"] = kObscuredBelow;
-  j["time_s"] = views.back().time_s;
-  j["heading_deg"] = v.heading_deg;
-  j["pitch_deg"] = v.pitch_deg;
-  j["fov_horizontal_deg"] = v.fov_horizontal_deg;
-  j["fov_vertical_deg"] = v.fov_vertical_deg;
-  j["columns"] = v.columns;
-  j["rows"] = v.rows;
-  j["extinction_efficiency"] = v.extinction_efficiency;
+  ordered_json j = {{"obscured_fraction", views.back().obscured_fraction},
+                    {"mean_transmittance", views.back().mean_transmittance},
+                    {"obscured_below_transmittance", kObscuredBelow},
+                    {"time_s", views.back().time_s},
+                    {"heading_deg", v.heading_deg},
+                    {"pitch_deg", v.pitch_deg},
+                    {"fov_horizontal_deg", v.fov_horizontal_deg},
+                    {"fov_vertical_deg", v.fov_vertical_deg},
+                    {"columns", v.columns},
+                    {"rows", v.rows},
+                    {"extinction_efficiency", v.extinction_efficiency}};
   if (!c.rotors.empty()) {  // for the rotor-disk edge line of the plots
     const RotorSpec& r = c.rotors.front();
     j["disk_radius_m"] = r.radius_m;
-    j["disk_center_m"] = number_array({r.hub_m[0], r.hub_m[1], r.hub_m[2]});
-    j["disk_velocity_mps"] =
-        number_array({r.hub_velocity_mps[0], r.hub_velocity_mps[1], r.hub_velocity_mps[2]});
+    j["disk_center_m"] = r.hub_m;
+    j["disk_velocity_mps"] = r.hub_velocity_mps;
   }
-  JsonValue& list = j["views"] = JsonValue::array();
+  ordered_json& list = j["views"] = ordered_json::array();
   for (const PilotView& p : views) {
-    JsonValue& e = list.push_back(JsonValue::object());
-    e["time_s"] = p.time_s;
-    e["file"] = pilot_view_file_name(p);
-    e["eye_m"] = number_array({p.camera.eye_m[0], p.camera.eye_m[1], p.camera.eye_m[2]});
-    e["view_axis"] = number_array({std::cos(p.camera.pitch_rad) * std::cos(p.camera.heading_rad),
-                                   std::cos(p.camera.pitch_rad) * std::sin(p.camera.heading_rad),
-                                   std::sin(p.camera.pitch_rad)});
-    e["cell_m"] = p.cell_m;
-    e["obscured_fraction"] = p.obscured_fraction;
-    e["mean_transmittance"] = p.mean_transmittance;
+    const double pitch = p.camera.pitch_rad, heading = p.camera.heading_rad;
+    list.push_back({{"time_s", p.time_s},
+                    {"file", pilot_view_file_name(p)},
+                    {"eye_m", p.camera.eye_m},
+                    {"view_axis", {std::cos(pitch) * std::cos(heading),
+                                   std::cos(pitch) * std::sin(heading), std::sin(pitch)}},
+                    {"cell_m", p.cell_m},
+                    {"obscured_fraction", p.obscured_fraction},
+                    {"mean_transmittance", p.mean_transmittance}});
   }
   return j;
 }
 
-JsonValue ledger_json(const DustResult& d) {
-  JsonValue j = JsonValue::object();
-  j["initial_kg"] = d.ledger.initial_kg;
-  j["resting_kg"] = d.ledger.resting_kg;
-  j["bed_kg"] = d.ledger.bed_kg;
-  j["deposited_kg"] = d.ledger.deposited_kg;
-  j["mobilised_kg"] = d.ledger.mobilised_kg;
-  j["exited_kg"] = d.ledger.exited_kg;
-  j["relative_imbalance"] = d.ledger.relative_imbalance();
-  j["max_relative_imbalance"] = d.max_relative_imbalance;
-  return j;
+ordered_json ledger_json(const DustResult& d) {
+  return {{"initial_kg", d.ledger.initial_kg},
+          {"resting_kg", d.ledger.resting_kg},
+          {"bed_kg", d.ledger.bed_kg},
+          {"deposited_kg", d.ledger.deposited_kg},
+          {"mobilised_kg", d.ledger.mobilised_kg},
+          {"exited_kg", d.ledger.exited_kg},
+          {"relative_imbalance", d.ledger.relative_imbalance()},
+          {"max_relative_imbalance", d.max_relative_imbalance}};
 }
 
 std::string histogram_csv(const DustResult& d, const std::vector<DustHistogram>& hs) {
@@ -354,21 +331,19 @@ void write_dust(const std::filesystem::path& dir, const Case& c, const DustResul
 
 }  // namespace
 
-JsonValue run_summary(const Case& c, const RunResult& result) {
-  JsonValue s = JsonValue::object();
-  JsonValue& rotors = s["rotors"] = JsonValue::array();
+ordered_json run_summary(const Case& c, const RunResult& result) {
+  ordered_json s = ordered_json::object();
+  ordered_json& rotors = s["rotors"] = ordered_json::array();
   for (std::size_t r = 0; r < result.rotors.size() && r < c.rotors.size(); ++r) {
     const double trim = r < result.trim_collective_deg.size() ? result.trim_collective_deg[r]
                                                               : result.rotors[r].collective_deg;
     rotors.push_back(rotor_json(c.rotors[r], result.rotors[r], trim));
   }
   s["groundwash"] = groundwash_json(result.groundwash);
-  JsonValue& profiles = s["radial_profiles"] = JsonValue::array();
+  ordered_json& profiles = s["radial_profiles"] = ordered_json::array();
   for (const RadialProfile& p : result.groundwash.profiles) {
     if (p.r_over_R < kWallJetFrom) continue;
-    JsonValue& j = profiles.push_back(JsonValue::object());
-    j["r_over_R"] = p.r_over_R;
-    j["z_over_R_of_max"] = p.z_over_R_of_max;
+    profiles.push_back({{"r_over_R", p.r_over_R}, {"z_over_R_of_max", p.z_over_R_of_max}});
   }
   s["preset"] = c.preset;
   s["markers"] = result.markers;
@@ -384,7 +359,7 @@ JsonValue run_summary(const Case& c, const RunResult& result) {
   if (result.dust) {
     s["dust"] = dust_json(c, *result.dust);
     s["ledger"] = ledger_json(*result.dust);
-    JsonValue& events = s["events"] = JsonValue::object();
+    ordered_json& events = s["events"] = ordered_json::object();
     for (int k = 0; k < kEventKinds; ++k)
       events[event_kind_name(EventKind(k))] = result.dust->counters.count(EventKind(k));
     s["dust"]["events_csv_truncated"] = result.dust->events_truncated;
@@ -392,6 +367,10 @@ JsonValue run_summary(const Case& c, const RunResult& result) {
       s["visibility"] = visibility_json(c, result.dust->pilot_views);
   }
   return s;
+}
+
+std::string summary_text(const nlohmann::ordered_json& summary) {
+  return summary.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 std::string radial_velocity_csv(const RunResult& result) {
@@ -421,7 +400,7 @@ void write_run(const std::filesystem::path& dir, const Case& c, const RunResult&
   if (result.dust && c.output.spec_table)
     write_file_atomically(dir / "spec_8_2.md",
                           spec_table_markdown(c, direct_entrainment_statements(c, *result.dust)));
-  write_file_atomically(dir / "summary.json", run_summary(c, result).dump() + "\n");
+  write_file_atomically(dir / "summary.json", summary_text(run_summary(c, result)));
   if (c.output.wake_snapshot) {
     std::string vtp;
     try {

@@ -25,10 +25,24 @@ struct Section {
   }
 };
 
+/// The blade pitch controls, rad: theta = theta_0 + theta_1c cos psi + theta_1s sin psi (+ the
+/// twist), psi = RotorGeometry::azimuth_from_tail(). The blades are rigid: no flapping.
+struct PitchControls {
+  double collective_rad = 0.0;  ///< theta_0 at r/R = rotor.collective_ref
+  double cyclic_1c_rad = 0.0;   ///< theta_1c: largest over the tail (psi = 0)
+  double cyclic_1s_rad = 0.0;   ///< theta_1s: largest on the advancing side (psi = 90 deg)
+  /// The pitch at radius r (m) of blade `blade` at time t.
+  double pitch(const RotorGeometry& g, int blade, double r, double t) const;
+  template <class Archive>
+  void transfer_state(Archive& a) {
+    a(collective_rad, cyclic_1c_rad, cyclic_1s_rad);
+  }
+};
+
 /// The section of panel `panel` of blade `blade` at time t in air moving at `air_velocity`
-/// (m/s, inertial frame), for collective theta_0 `collective_rad`.
+/// (m/s, inertial frame), with the blade pitch `controls`.
 Section solve_section(const RotorGeometry& g, int blade, int panel, double t,
-                      const Vec3& air_velocity, double collective_rad);
+                      const Vec3& air_velocity, const PitchControls& controls);
 
 struct RotorLoads {
   double thrust_N = 0.0;         ///< along the shaft axis (+z for a level hub)
@@ -39,15 +53,26 @@ struct RotorLoads {
   double CT = 0.0;               ///< T / (rho pi R^2 (Omega R)^2)
   double CP = 0.0;               ///< P / (rho pi R^2 (Omega R)^3)
   double collective_deg = 0.0;
+  /// The resultant of the section forces on the blades, N, and its moment about the hub, N m,
+  /// in the case frame (world) and in the hub frame (x, y in the disk, z the shaft axis): the
+  /// H and Y forces, the thrust, the roll and pitch moments and minus the torque in the sense
+  /// of rotation (M_z = -Q for "ccw", +Q for "cw").
+  Vec3 force_N = Vec3::Zero(), moment_Nm = Vec3::Zero();
+  Vec3 hub_force_N = Vec3::Zero(), hub_moment_Nm = Vec3::Zero();
   template <class Archive>
   void transfer_state(Archive& a) {
-    a(thrust_N, torque_Nm, power_W, induced_power_W, profile_power_W, CT, CP, collective_deg);
+    a(thrust_N, torque_Nm, power_W, induced_power_W, profile_power_W, CT, CP, collective_deg,
+      force_N, moment_Nm, hub_force_N, hub_moment_Nm);
   }
 };
 
-/// Loads from the sections [blade][panel]; rho is the air density, kg/m^3.
+/// Loads from the sections [blade][panel] solved at time t; rho is the air density, kg/m^3.
 RotorLoads rotor_loads(const RotorGeometry& g, const std::vector<std::vector<Section>>& sections,
-                       double rho, double collective_rad);
+                       double rho, double collective_rad, double t);
+
+/// dT/dtheta_0, N/rad, of blade-element theory with momentum inflow feedback at thrust_N
+/// (sim/trim_controller.hpp gives the source); rho the air density, kg/m^3.
+double blade_element_thrust_slope(const RotorGeometry& g, double thrust_N, double rho);
 
 /// Ideal hover induced velocity v_h = sqrt(T / (2 rho A)), m/s (momentum theory).
 double hover_induced_velocity(double thrust_N, double rho, double radius_m);

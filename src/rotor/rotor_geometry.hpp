@@ -51,6 +51,11 @@ class RotorGeometry {
   Vec3 point_velocity(int blade, double r, double t) const;
   /// Geometric pitch at radius r for collective theta_0 (rad): theta_0 + twist (r/R - ref).
   double pitch(double collective_rad, double r) const;
+  /// The helicopter azimuth of a blade, rad: from over the tail (the hub frame's -x) in the
+  /// rotor's sense of rotation, so psi = 90 deg is the advancing side in forward flight.
+  double azimuth_from_tail(int blade, double t) const {
+    return circulation_sign() * azimuth(blade, t) - kPi_;
+  }
 
   /// From now on the hub passes through `position` (m) at time `t_ref` (s) and moves with
   /// the constant `velocity` (m/s). Only times after the last change are meaningful.
@@ -78,6 +83,7 @@ class RotorGeometry {
   }
 
  private:
+  static constexpr double kPi_ = 3.14159265358979323846;
   RotorSpec spec_;
   double omega_;
   // The current piece of the kinematics: hub_ref_ at t_hub_, blade 1 at psi_ref_ at t_psi_.

@@ -5,7 +5,7 @@
 
 namespace dustwake::sim {
 
-DustAir::DustAir(const Case& c) {
+DustAir::DustAir(const Case& c) : threads_(c.run.threads) {
   if (c.dust) step_interval_ = c.dust->step_interval;
   if (!c.dust || !c.dust->velocity_grid || c.dust->velocity_grid->refresh_steps <= 0) return;
   refresh_steps_ = c.dust->velocity_grid->refresh_steps;
@@ -33,8 +33,14 @@ void DustAir::step(DustCloud& dust, const Simulation& sim) {
     ++refreshes_;
   }
   dust.step(dt, [this, &direct](const double* p, std::size_t n, double* v) {
-    grid_->velocity(p, n, v, direct);
+    grid_->velocity(p, n, v, direct, threads_);
   });
+}
+
+void DustAir::resample() {
+  if (!grid_) return;
+  grid_->clear();
+  sampled_at_step_ = -1;
 }
 
 std::string DustAir::save_state() const {

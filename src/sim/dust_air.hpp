@@ -34,6 +34,10 @@ class DustAir {
   /// refreshes the grid first when due.
   void step(DustCloud& dust, const Simulation& sim);
 
+  /// Drops the grid's samples, so that the next dust step samples anew (the carrier changed
+  /// other than by stepping, e.g. Simulation::set_wind()); nothing without a grid.
+  void resample();
+
   bool has_grid() const { return grid_.has_value(); }
   const VelocityGrid* grid() const { return grid_ ? &*grid_ : nullptr; }
   long refreshes() const { return refreshes_; }  ///< samplings so far in this object
@@ -56,6 +60,7 @@ class DustAir {
 
  private:
   long refresh_steps_ = 0;
+  int threads_ = 0;  // run.threads for the grid's loop (0: OpenMP's default)
   long step_interval_ = 1;
   std::optional<VelocityGrid> grid_;
   long sampled_at_step_ = -1;  // Simulation::steps() at the last sampling, -1 = none yet

@@ -67,6 +67,12 @@ DustCounters Engine::step() {
   return m.dust ? since(before, m.dust->counters()) : DustCounters{};  // events
 }
 
+void Engine::set_wind(const Vec3Array& wind_mps) {
+  if (wind_mps == impl_->wake.wind()) return;
+  impl_->wake.set_wind(wind_mps);
+  impl_->air.resample();
+}
+
 const Case& Engine::held() const { return impl_->held; }
 Simulation& Engine::simulation() { return impl_->wake; }
 const Simulation& Engine::simulation() const { return impl_->wake; }

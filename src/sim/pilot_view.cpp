@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "field/omp_threads.hpp"
 
 namespace dustwake {
 namespace {
@@ -148,7 +149,7 @@ double ExtinctionGrid::optical_depth(const std::array<double, 3>& o,
 }
 
 PilotView compute_pilot_view(const ClusterStore& clusters, const PilotCamera& camera,
-                             double cell_m, double q_ext, double time_s) {
+                             double cell_m, double q_ext, double time_s, int threads) {
   const ExtinctionGrid grid(clusters, cell_m, q_ext);
   PilotView v;
   v.time_s = time_s;
@@ -157,7 +158,7 @@ PilotView compute_pilot_view(const ClusterStore& clusters, const PilotCamera& ca
   const int rows = camera.rows, cols = camera.columns;
   v.transmittance.assign(std::size_t(rows) * std::size_t(cols), 1.0);
   if (!grid.empty()) {
-#pragma omp parallel for schedule(dynamic)
+#pragma omp parallel for schedule(dynamic) num_threads(field::omp_threads(threads))
     for (int r = 0; r < rows; ++r)
       for (int col = 0; col < cols; ++col) {
         const std::array<double, 3> dir = camera.ray_direction(r, col);
@@ -205,7 +206,7 @@ std::vector<PilotView> pilot_views(const Case& c, const std::vector<CloudSnapsho
     views.push_back(compute_pilot_view(snap.clusters,
                                        PilotCamera::from_settings(c.visibility, eye),
                                        c.visibility.cell_m, c.visibility.extinction_efficiency,
-                                       snap.time_s));
+                                       snap.time_s, c.run.threads));
   }
   return views;
 }

@@ -1,8 +1,6 @@
 // Simulation: composes the rotor, wake and field modules into the time step (see the header).
 #include "dustwake/simulation.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -32,17 +30,6 @@ using Sections = std::vector<std::vector<rotor::Section>>;  // [blade][panel]
 constexpr double kCirculationTolerance = 1e-7;
 constexpr int kMaxIterations = 30;
 
-double blade_element_slope(const rotor::RotorGeometry& g, double thrust_N, double rho) {
-  // dT/dtheta_0 with momentum inflow feedback (TrimController's header gives the source).
-  const RotorSpec& s = g.spec();
-  const double area = kPi * s.radius_m * s.radius_m, tip = std::abs(g.omega()) * s.radius_m;
-  const double sigma = s.blades * s.chord_m / (kPi * s.radius_m);
-  const double a = s.airfoil.lift_slope_per_rad;
-  const double ct = std::max(std::abs(thrust_N) / (rho * area * tip * tip), 1e-5);
-  const double lambda = std::sqrt(ct / 2.0);
-  return rho * area * tip * tip * (sigma * a / 6.0) / (1.0 + sigma * a / (16.0 * lambda));
-}
-
 }  // namespace
 
 struct Simulation::Impl {
@@ -50,11 +37,13 @@ struct Simulation::Impl {
   std::vector<std::unique_ptr<rotor::RotorGeometry>> geometry;
   std::vector<std::unique_ptr<wake::RotorWake>> wakes;
   std::vector<double> collective;  // rad
+  std::vector<std::array<double, 2>> cyclic;  // theta_1c, theta_1s, rad
   std::vector<Sections> sections;
   std::vector<rotor::RotorLoads> loads;
   std::vector<sim::TrimController> trim;
   wake::MarkerIntegrator integrator;
   double t = 0.0, step_dt = 0.0, period = 0.0;
+  double loads_t = 0.0;  // the start of the last step, where `loads` were solved
   long step_count = 0;
   int steps_per_revolution = 1, steps_in_revolution = 0;
   std::vector<rotor::RotorLoads> revolution_sum, revolution_mean;
@@ -77,9 +66,10 @@ struct Simulation::Impl {
         tc.value = *spec.trim_thrust_N;
         theta = 0.0;  // set below, once the rotor's sections exist
       }
-      tc.analytic_slope = blade_element_slope(g, spec.trim_thrust_N.value_or(1e4), c.air.density_kg_m3);
+      tc.analytic_slope = rotor::blade_element_thrust_slope(g, spec.trim_thrust_N.value_or(1e4), c.air.density_kg_m3);
       trim.push_back(tc);
       collective.push_back(theta);
+      cyclic.push_back({spec.cyclic_1c_deg * kDeg, spec.cyclic_1s_deg * kDeg});
       sections.emplace_back(spec.blades, std::vector<rotor::Section>(g.panels()));
     }
     for (std::size_t r = 0; r < c.rotors.size(); ++r)
@@ -90,6 +80,10 @@ struct Simulation::Impl {
     revolution_sum.resize(c.rotors.size());
     revolution_mean.resize(c.rotors.size());
     if (c.wake.start == WakeStart::prescribed) seed_prescribed_wakes();
+  }
+
+  rotor::PitchControls controls(std::size_t r) const {
+    return {collective[r], cyclic[r][0], cyclic[r][1]};
   }
 
   // The emission step is the azimuth step of the fastest rotor, so that no rotor's wake is
@@ -131,8 +125,9 @@ struct Simulation::Impl {
     for (int it = 0; it < 50; ++it) {
       for (int b = 0; b < g.blades(); ++b)
         for (int j = 0; j < g.panels(); ++j)
-          sections[r][b][j] = rotor::solve_section(g, b, j, 0.0, wind - Vec3(0, 0, inflow), theta);
-      l = rotor::rotor_loads(g, sections[r], rho, theta);
+          sections[r][b][j] = rotor::solve_section(g, b, j, 0.0, wind - Vec3(0, 0, inflow),
+                                                   rotor::PitchControls{theta, 0.0, 0.0});
+      l = rotor::rotor_loads(g, sections[r], rho, theta, 0.0);
       inflow = 0.5 * inflow + 0.5 * rotor::hover_induced_velocity(l.thrust_N, rho, g.spec().radius_m);
     }
     return l;
@@ -227,10 +222,10 @@ struct Simulation::Impl {
   // V_q. A plain fixed point diverges here: the small tip panels couple strongly through the
   // near wake. The Betz mapping depends on where the peak is, so it is re-derived and the
   // solve repeated until it no longer changes.
-  void solve_lifting_lines() {
-    struct Panel { std::size_t rotor; int blade, panel; };
-    std::vector<Panel> index;
-    std::vector<double> pts;
+  struct Panel { std::size_t rotor; int blade, panel; };
+
+  // Every blade panel of every rotor, and its collocation point at t (3 doubles each).
+  void lifting_line_panels(std::vector<Panel>& index, std::vector<double>& pts) const {
     for (std::size_t r = 0; r < geometry.size(); ++r) {
       const auto& g = *geometry[r];
       for (int b = 0; b < g.blades(); ++b)
@@ -240,73 +235,97 @@ struct Simulation::Impl {
           index.push_back({r, b, j});
         }
     }
+  }
+
+  // The velocity V_q each panel's near wake induces at unit circulation at the points.
+  std::vector<std::vector<double>> unit_near_wakes(const std::vector<Panel>& index,
+                                                   const std::vector<double>& pts) {
+    std::vector<std::vector<double>> unit(index.size());
+    field::VortexSegments segs;
+    for (std::size_t q = 0; q < index.size(); ++q) {
+      segs.clear();
+      wakes[index[q].rotor]->append_ring0_panel(index[q].blade, index[q].panel, 1.0, t, segs,
+                                                images());
+      evaluate(segs, pts, unit[q]);
+    }
+    return unit;
+  }
+
+  // Newton's method on the circulations for one roll-up mapping (see solve_lifting_lines);
+  // leaves the solved sections in `sections`.
+  void newton_circulation(const std::vector<Panel>& index, const std::vector<double>& frozen,
+                          const std::vector<std::vector<double>>& unit, Eigen::VectorXd& gamma) {
     const std::size_t q_count = index.size();
+    auto air_at = [&](std::size_t i) {
+      Vec3 v = wind + Vec3(frozen[3 * i], frozen[3 * i + 1], frozen[3 * i + 2]);
+      for (std::size_t q = 0; q < q_count; ++q)
+        v += gamma[q] * Vec3(unit[q][3 * i], unit[q][3 * i + 1], unit[q][3 * i + 2]);
+      return v;
+    };
+    auto section_at = [&](std::size_t i, const Vec3& air) {
+      const Panel& p = index[i];
+      return rotor::solve_section(*geometry[p.rotor], p.blade, p.panel, t, air, controls(p.rotor));
+    };
+    for (int it = 0; it < kMaxIterations; ++it) {
+      Eigen::VectorXd residual(q_count);
+      Eigen::MatrixXd jacobian = Eigen::MatrixXd::Identity(q_count, q_count);
+      double peak = 1e-3;
+      for (std::size_t i = 0; i < q_count; ++i) {
+        const Vec3 air = air_at(i);
+        const rotor::Section s = section_at(i, air);
+        residual[i] = s.gamma - gamma[i];
+        peak = std::max(peak, std::abs(s.gamma));
+        Vec3 grad;
+        constexpr double h = 1e-4;  // m/s
+        for (int k = 0; k < 3; ++k) {
+          Vec3 dv = Vec3::Zero();
+          dv[k] = h;
+          grad[k] = (section_at(i, air + dv).gamma - section_at(i, air - dv).gamma) / (2 * h);
+        }
+        for (std::size_t q = 0; q < q_count; ++q)
+          jacobian(i, q) -= grad.dot(Vec3(unit[q][3 * i], unit[q][3 * i + 1], unit[q][3 * i + 2]));
+      }
+      if (residual.cwiseAbs().maxCoeff() < kCirculationTolerance * peak) break;
+      gamma += jacobian.partialPivLu().solve(residual);
+    }
+    for (std::size_t i = 0; i < q_count; ++i) {
+      rotor::Section s = section_at(i, air_at(i));
+      s.gamma = gamma[i];
+      sections[index[i].rotor][index[i].blade][index[i].panel] = s;
+    }
+  }
+
+  // Whether the sections' roll-up mapping (where each blade's peak is) is the one the wakes use.
+  bool same_roll_up() const {
+    bool same = true;
+    for (std::size_t r = 0; r < geometry.size(); ++r) {
+      const auto before = wakes[r]->release();
+      for (std::size_t b = 0; b < before.size(); ++b) {
+        const auto now = wake::release_from_sections(*geometry[r], sections[r][b], 1.0);
+        same = same && now.peak == before[b].peak;
+      }
+    }
+    return same;
+  }
+
+  void solve_lifting_lines() {
+    std::vector<Panel> index;
+    std::vector<double> pts;
+    lifting_line_panels(index, pts);
     field::VortexSegments segs;
     collect_segments(nullptr, t, segs, false);
     const std::vector<double> frozen = chord_averaged_velocity(segs, pts);
-    Eigen::VectorXd gamma(q_count);
-    for (std::size_t q = 0; q < q_count; ++q)
+    Eigen::VectorXd gamma(index.size());
+    for (std::size_t q = 0; q < index.size(); ++q)
       gamma[q] = sections[index[q].rotor][index[q].blade][index[q].panel].gamma;
     for (int outer = 0; outer < 4; ++outer) {
       set_releases();
-      std::vector<std::vector<double>> unit(q_count);
-      for (std::size_t q = 0; q < q_count; ++q) {
-        segs.clear();
-        wakes[index[q].rotor]->append_ring0_panel(index[q].blade, index[q].panel, 1.0, t, segs,
-                                                  images());
-        evaluate(segs, pts, unit[q]);
-      }
-      auto air_at = [&](std::size_t i) {
-        Vec3 v = wind + Vec3(frozen[3 * i], frozen[3 * i + 1], frozen[3 * i + 2]);
-        for (std::size_t q = 0; q < q_count; ++q)
-          v += gamma[q] * Vec3(unit[q][3 * i], unit[q][3 * i + 1], unit[q][3 * i + 2]);
-        return v;
-      };
-      auto section_at = [&](std::size_t i, const Vec3& air) {
-        const Panel& p = index[i];
-        return rotor::solve_section(*geometry[p.rotor], p.blade, p.panel, t, air, collective[p.rotor]);
-      };
-      for (int it = 0; it < kMaxIterations; ++it) {
-        Eigen::VectorXd residual(q_count);
-        Eigen::MatrixXd jacobian = Eigen::MatrixXd::Identity(q_count, q_count);
-        double peak = 1e-3;
-        for (std::size_t i = 0; i < q_count; ++i) {
-          const Vec3 air = air_at(i);
-          const rotor::Section s = section_at(i, air);
-          residual[i] = s.gamma - gamma[i];
-          peak = std::max(peak, std::abs(s.gamma));
-          Vec3 grad;
-          constexpr double h = 1e-4;  // m/s
-          for (int k = 0; k < 3; ++k) {
-            Vec3 dv = Vec3::Zero();
-            dv[k] = h;
-            grad[k] = (section_at(i, air + dv).gamma - section_at(i, air - dv).gamma) / (2 * h);
-          }
-          for (std::size_t q = 0; q < q_count; ++q)
-            jacobian(i, q) -= grad.dot(Vec3(unit[q][3 * i], unit[q][3 * i + 1], unit[q][3 * i + 2]));
-        }
-        if (residual.cwiseAbs().maxCoeff() < kCirculationTolerance * peak) break;
-        gamma += jacobian.partialPivLu().solve(residual);
-      }
-      for (std::size_t i = 0; i < q_count; ++i) {
-        rotor::Section s = section_at(i, air_at(i));
-        s.gamma = gamma[i];
-        sections[index[i].rotor][index[i].blade][index[i].panel] = s;
-      }
-      // Same roll-up mapping as the one just solved with? Then done.
-      bool same = true;
-      for (std::size_t r = 0; r < geometry.size(); ++r) {
-        const auto before = wakes[r]->release();
-        for (std::size_t b = 0; b < before.size(); ++b) {
-          const auto now = wake::release_from_sections(*geometry[r], sections[r][b], 1.0);
-          same = same && now.peak == before[b].peak;
-        }
-      }
-      if (same) break;
+      newton_circulation(index, frozen, unit_near_wakes(index, pts), gamma);
+      if (same_roll_up()) break;
     }
     set_releases();
     for (std::size_t r = 0; r < geometry.size(); ++r)
-      loads[r] = rotor::rotor_loads(*geometry[r], sections[r], c.air.density_kg_m3, collective[r]);
+      loads[r] = rotor::rotor_loads(*geometry[r], sections[r], c.air.density_kg_m3, collective[r], t);
   }
 
   // Step 3: all free markers from t to t + dt.
@@ -357,6 +376,10 @@ struct Simulation::Impl {
       s.CT += l.CT;
       s.CP += l.CP;
       s.collective_deg += l.collective_deg;
+      s.force_N += l.force_N;
+      s.moment_Nm += l.moment_Nm;
+      s.hub_force_N += l.hub_force_N;
+      s.hub_moment_Nm += l.hub_moment_Nm;
     }
     if (++steps_in_revolution < steps_per_revolution) return;
     for (std::size_t r = 0; r < loads.size(); ++r) {
@@ -365,6 +388,7 @@ struct Simulation::Impl {
       for (double* v : {&m.thrust_N, &m.torque_Nm, &m.power_W, &m.induced_power_W,
                         &m.profile_power_W, &m.CT, &m.CP, &m.collective_deg})
         *v /= n;
+      for (Vec3* v : {&m.force_N, &m.moment_Nm, &m.hub_force_N, &m.hub_moment_Nm}) *v /= n;
       revolution_mean[r] = m;
       collective[r] = trim[r].update(collective[r], m.thrust_N, m.induced_power_W);
       revolution_sum[r] = {};
@@ -373,6 +397,7 @@ struct Simulation::Impl {
   }
 
   void step() {
+    loads_t = t;
     if (!geometry.empty()) {
       solve_lifting_lines();
       for (auto& w : wakes) w->emit(t);
@@ -400,8 +425,8 @@ struct Simulation::Impl {
       a(*geometry[r], *wakes[r]);
     }
     a.tag("LOAD");
-    a(collective, sections, loads, trim, revolution_sum, revolution_mean);
-    for (std::size_t n : {collective.size(), sections.size(), loads.size(), trim.size(),
+    a(collective, cyclic, sections, loads, trim, revolution_sum, revolution_mean);
+    for (std::size_t n : {collective.size(), cyclic.size(), sections.size(), loads.size(), trim.size(),
                           revolution_sum.size(), revolution_mean.size()})
       if (n != geometry.size())
         throw StateError("simulation state: its per-rotor lists do not match the case's rotors");
@@ -411,10 +436,18 @@ struct Simulation::Impl {
       if (!fits) throw StateError("simulation state: rotor " + std::to_string(r) + "'s sections do not fit its blades");
     }
     a.tag("TIME");
-    a(integrator, t, step_dt, period, step_count, steps_per_revolution, steps_in_revolution);
-    if (!std::isfinite(t) || !(step_dt > 0.0) || !std::isfinite(step_dt) || !(period > 0.0) ||
+    a(integrator, t, step_dt, period, step_count, steps_per_revolution, steps_in_revolution,
+      loads_t);
+    if (!std::isfinite(t) || !std::isfinite(loads_t) || !(step_dt > 0.0) || !std::isfinite(step_dt) || !(period > 0.0) ||
         steps_per_revolution < 1 || steps_in_revolution < 0 || step_count < 0)
       throw StateError("simulation state: its clock is damaged");
+    // The wind (set_wind()), held here and by each wake for its far wake.
+    a.tag("WIND");
+    a(wind);
+    if constexpr (!Archive::saving) {
+      if (!wind.allFinite()) throw StateError("simulation state: its wind is damaged");
+      for (auto& w : wakes) w->set_wind(wind);
+    }
   }
 
   RotorResult result(std::size_t r, const rotor::RotorLoads& l) const {
@@ -427,6 +460,11 @@ struct Simulation::Impl {
     out.CT = l.CT;
     out.CP = l.CP;
     out.collective_deg = l.collective_deg;
+    const auto array = [](const Vec3& v) { return Vec3Array{v.x(), v.y(), v.z()}; };
+    out.force_N = array(l.force_N);
+    out.moment_Nm = array(l.moment_Nm);
+    out.hub_force_N = array(l.hub_force_N);
+    out.hub_moment_Nm = array(l.hub_moment_Nm);
     const double vh = rotor::hover_induced_velocity(l.thrust_N, c.air.density_kg_m3,
                                                     geometry[r]->spec().radius_m);
     out.induced_power_factor = l.thrust_N > 0.0 ? l.induced_power_W / (l.thrust_N * vh) : 0.0;
@@ -434,11 +472,9 @@ struct Simulation::Impl {
   }
 };
 
-Simulation::Simulation(const Case& c) : impl_(std::make_unique<Impl>(c)) {
-  // The wake's field loops take run.threads per region; the dust's transport loop
-  // (src/dust/dust_transport.cpp) still takes it from here, the host's OpenMP setting.
-  if (c.run.threads > 0) omp_set_num_threads(c.run.threads);
-}
+// Every parallel region takes run.threads as its num_threads clause (field/omp_threads.hpp):
+// the host's OpenMP setting is never changed.
+Simulation::Simulation(const Case& c) : impl_(std::make_unique<Impl>(c)) {}
 Simulation::~Simulation() = default;
 
 void Simulation::step() { impl_->step(); }
@@ -446,6 +482,7 @@ double Simulation::time() const { return impl_->t; }
 double Simulation::dt() const { return impl_->step_dt; }
 long Simulation::steps() const { return impl_->step_count; }
 double Simulation::revolution_period() const { return impl_->period; }
+double Simulation::loads_time() const { return impl_->loads_t; }
 
 std::string Simulation::save_state(StateSave) const {
   core::StateWriter w;
@@ -478,6 +515,15 @@ void Simulation::set_collective_deg(std::size_t rotor, double collective_deg) {
 
 double Simulation::collective_deg(std::size_t rotor) const {
   return impl_->collective.at(rotor) / kDeg;
+}
+
+void Simulation::set_cyclic_deg(std::size_t rotor, double cyclic_1c_deg, double cyclic_1s_deg) {
+  impl_->cyclic.at(rotor) = {cyclic_1c_deg * kDeg, cyclic_1s_deg * kDeg};
+}
+
+std::array<double, 2> Simulation::cyclic_deg(std::size_t rotor) const {
+  const auto& c = impl_->cyclic.at(rotor);
+  return {c[0] / kDeg, c[1] / kDeg};
 }
 
 void Simulation::set_hub_motion(std::size_t rotor, double at_time_s, const Vec3Array& position_m,
@@ -553,6 +599,13 @@ bool Simulation::trim_converged(std::size_t rotor, double tolerance) const {
   return tc.target == TrimTarget::none || (tc.updates() > 0 && tc.last_error() < tolerance);
 }
 
+void Simulation::set_wind(const Vec3Array& wind_mps) {
+  impl_->wind = Vec3(wind_mps[0], wind_mps[1], wind_mps[2]);
+  for (auto& w : impl_->wakes) w->set_wind(impl_->wind);
+}
+
+Vec3Array Simulation::wind() const { return {impl_->wind.x(), impl_->wind.y(), impl_->wind.z()}; }
+
 void Simulation::velocity(const double* points, std::size_t n, double* velocity) const {
   field::VortexSegments segs;
   impl_->collect_segments(nullptr, impl_->t, segs, true);
@@ -583,101 +636,6 @@ std::vector<FilamentSnapshot> Simulation::wake_snapshot() const {
     }
   }
   return out;
-}
-
-std::vector<double> trim_collectives_out_of_ground_effect(const Case& c, double max_revolutions,
-                                                          const std::function<bool()>& should_stop) {
-  std::vector<double> out;
-  for (const auto& r : c.rotors) out.push_back(r.collective_deg.value_or(0.0));
-  bool any = false;
-  for (const auto& r : c.rotors) any = any || r.trim_thrust_N.has_value();
-  if (!any) return out;
-  Case oge = c;
-  oge.ground.images = false;
-  Simulation sim(oge);
-  // Two phases. Start-up: the wake's first 2 wake.turns revolutions, in which the
-  // per-revolution controller (TrimController) brings each collective near its trim; none of
-  // it is judged, since the seeded start wake has not yet been convected away.
-  // Then hold and correct: the collectives are held (the mean of the controller's last three),
-  // kSettle revolutions let the wake take them up, and the mean thrust of the next kWindow
-  // revolutions gives each rotor one Newton step with the blade-element slope. The step is
-  // the answer once every rotor's window mean was within kAccept of its target; otherwise the
-  // corrected collectives are held again. A window mean, not the first revolutions near the
-  // target, is judged because a free wake's revolution thrust scatters by a few per cent and
-  // wanders (docs/validation.md, "Trim out of ground effect", has the measurements).
-  constexpr int kSettle = 3;   // in those steps the revolution thrust followed within one
-  // The window mean's scatter sets the trim's precision; a longer window would narrow it.
-  constexpr int kWindow = 12;
-  constexpr double kAccept = 0.03;
-  // When no revolutions are left for another hold, a last window within kReachable is taken
-  // too: 3% to 10% off is more likely the free wake's wander than a thrust out of reach, and
-  // its Newton step is still the best estimate; a rotor that cannot reach its thrust stays
-  // further off.
-  constexpr double kReachable = 0.10;
-  const int start_up = 2 * int(std::ceil(c.wake.turns));
-  const long per_rev = std::lround(sim.revolution_period() / sim.dt());
-  auto revolution = [&](int rev) {
-    if (should_stop && should_stop()) return false;
-    try {
-      for (long k = 0; k < per_rev; ++k) sim.step();
-    } catch (const CaseError&) {
-      throw;
-    } catch (const std::runtime_error& e) {
-      // The wake integration failed at a collective the trim chose: the case cannot be
-      // trimmed, which is a case error (as one that does not converge), not an engine bug.
-      throw CaseError("trim: revolution " + std::to_string(rev) +
-                      " out of ground effect failed: " + e.what());
-    }
-    return true;
-  };
-  std::vector<double> slope(c.rotors.size(), 0.0);  // N/deg
-  for (std::size_t r = 0; r < c.rotors.size(); ++r)
-    if (c.rotors[r].trim_thrust_N)
-      slope[r] = blade_element_slope(rotor::RotorGeometry(c.rotors[r]), *c.rotors[r].trim_thrust_N,
-                                     c.air.density_kg_m3) * kDeg;
-
-  // The held collective: the mean of the controller's last (up to) three revolutions.
-  const int averaged = std::min(3, start_up);
-  std::vector<double> collective_sum(c.rotors.size(), 0.0);  // deg
-  int rev = 0;
-  for (; rev < start_up; ++rev) {
-    if (!revolution(rev + 1)) return out;
-    if (rev < start_up - averaged) continue;
-    const std::vector<RotorResult> m = sim.revolution_mean();
-    for (std::size_t r = 0; r < c.rotors.size(); ++r) collective_sum[r] += m[r].collective_deg;
-  }
-  for (std::size_t r = 0; r < c.rotors.size(); ++r) {
-    if (!c.rotors[r].trim_thrust_N) continue;
-    out[r] = averaged > 0 ? collective_sum[r] / double(averaged) : sim.collective_deg(r);
-    sim.set_trim_target(r, TrimTarget::none, 0.0);
-  }
-  const int last_rev = start_up + int(max_revolutions);
-  while (rev + kSettle + kWindow <= last_rev) {
-    for (std::size_t r = 0; r < c.rotors.size(); ++r)
-      if (c.rotors[r].trim_thrust_N) sim.set_collective_deg(r, out[r]);
-    std::vector<double> thrust(c.rotors.size(), 0.0);
-    for (int k = 0; k < kSettle + kWindow; ++k) {
-      if (!revolution(++rev)) return out;
-      if (k < kSettle) continue;
-      const std::vector<RotorResult> m = sim.revolution_mean();
-      for (std::size_t r = 0; r < c.rotors.size(); ++r) thrust[r] += m[r].thrust_N / kWindow;
-    }
-    double worst = 0.0;  // the largest relative miss of the window means
-    for (std::size_t r = 0; r < c.rotors.size(); ++r) {
-      if (!c.rotors[r].trim_thrust_N) continue;
-      const double target = *c.rotors[r].trim_thrust_N;
-      worst = std::max(worst, std::abs(thrust[r] / target - 1.0));
-      out[r] += (target - thrust[r]) / slope[r];  // Newton step
-    }
-    const bool last = rev + kSettle + kWindow > last_rev;
-    if (worst < kAccept || (last && worst < kReachable)) return out;
-  }
-  throw CaseError("trim: the mean thrust of " + std::to_string(kWindow) +
-                  " revolutions at a held collective did not come within " +
-                  std::to_string(int(100 * kReachable)) + "% of rotor.N.trim_thrust_N in " +
-                  std::to_string(int(max_revolutions)) +
-                  " revolutions out of ground effect after the wake's start-up (2 wake.turns "
-                  "revolutions)");
 }
 
 }  // namespace dustwake

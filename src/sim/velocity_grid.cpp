@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "dust/bed_layout.hpp"
+#include "field/omp_threads.hpp"
 
 namespace dustwake::sim {
 
@@ -86,7 +87,7 @@ void VelocityGrid::interpolate(const double* p, double* v) const {
 }
 
 void VelocityGrid::velocity(const double* points, std::size_t n, double* velocity,
-                            const AirVelocity& direct) {
+                            const AirVelocity& direct, int threads) {
   if (!sampled()) throw std::logic_error("VelocityGrid::velocity before sample()");
   inside_.assign(n, 0);
   const auto within = [this](const double* p) {
@@ -98,7 +99,7 @@ void VelocityGrid::velocity(const double* points, std::size_t n, double* velocit
     return true;
   };
   // Every point reads only the samples and writes only its own slots.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(field::omp_threads(threads))
   for (long i = 0; i < long(n); ++i) {
     const double* p = points + 3 * i;
     if (within(p)) {

@@ -42,12 +42,15 @@ class VelocityGrid {
   /// Samples `field` at every node, in one call (node order: x fastest, then y, then z).
   void sample(const AirVelocity& field);
   bool sampled() const { return !samples_.empty(); }
+  /// Drops the samples (sampled() is false until the next sample()).
+  void clear() { samples_.clear(); }
 
   /// The velocity at n points (3 n doubles each way): interpolated from the samples inside the
   /// grid (its faces included), and from `direct`, in one call for all of them, outside it.
   /// Needs sampled(). Each point's value depends on that point alone, so the result does not
   /// depend on the thread count.
-  void velocity(const double* points, std::size_t n, double* velocity, const AirVelocity& direct);
+  void velocity(const double* points, std::size_t n, double* velocity, const AirVelocity& direct,
+                int threads = 0);
 
   const GridLayout& layout() const { return layout_; }
   std::size_t node_count() const;

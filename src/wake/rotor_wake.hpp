@@ -67,6 +67,10 @@ class RotorWake {
   RotorWake(const rotor::RotorGeometry& geometry, const WakeSettings& settings, double nu,
             const Vec3& wind = Vec3::Zero());
 
+  /// The uniform wind that carries the far wake from now on, m/s (Simulation::set_wind()).
+  void set_wind(const Vec3& wind) { wind_ = wind; }
+  const Vec3& wind() const { return wind_; }
+
   /// Sets what each blade sheds now (ring 0, between the blade and the newest free row).
   void set_release(std::vector<BladeRelease> per_blade);
   const std::vector<BladeRelease>& release() const { return release_; }

@@ -17,10 +17,11 @@ file(GLOB _seed_cases CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/*)
 file(MAKE_DIRECTORY ${_corpus} ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
 file(COPY ${_example_cases} ${_seed_cases} DESTINATION ${_corpus})
 
-# One input may take at most 10 s (-timeout; the budgeted creations take well under 1 s) and
+# One input may take at most 30 s (-timeout; the budgeted creations take well under 1 s in a
+# release build, a trimmed seed up to 10 s under the sanitizers on a loaded 2-core machine) and
 # the process 2 GiB (-rss_limit_mb, also the largest single allocation): beyond either is a
 # hang or a runaway allocation, reported with the input that caused it.
-set(_fuzz_limits -timeout=10 -rss_limit_mb=2048 -max_len=4096
+set(_fuzz_limits -timeout=30 -rss_limit_mb=2048 -max_len=4096
     -dict=${CMAKE_CURRENT_SOURCE_DIR}/case.dict
     -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/artifacts/)
 
