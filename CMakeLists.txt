@@ -191,17 +191,24 @@ if(DUSTWAKE_BUILD_FORTRAN)
 endif()
 
 if(DUSTWAKE_BUILD_CLI)
+  # The command's own layer (arguments, progress, the SPEC 8.2 table, plotting, the report):
+  # not part of libdustwake; a static library so that the tests reach it too.
   file(GLOB DUSTWAKE_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
-  add_executable(dustwake_cli ${DUSTWAKE_CLI_SOURCES})
+  list(FILTER DUSTWAKE_CLI_SOURCES EXCLUDE REGEX "/src/cli/main\\.cpp$")
+  add_library(dustwake_cli_support STATIC ${DUSTWAKE_CLI_SOURCES})
+  target_include_directories(dustwake_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_compile_options(dustwake_cli_support PRIVATE ${DUSTWAKE_WARNINGS})
+  target_link_libraries(dustwake_cli_support PUBLIC dustwake)
+  # `dustwake plot` and `report` run tools/dustwake_plot.py (Python 3 with matplotlib): found
+  # at ../share/dustwake/tools from the installed program, else in this source tree.
+  target_compile_definitions(dustwake_cli_support PRIVATE
+    DUSTWAKE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    DUSTWAKE_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
+  add_executable(dustwake_cli src/cli/main.cpp)
   set_target_properties(dustwake_cli PROPERTIES OUTPUT_NAME dustwake)
   target_include_directories(dustwake_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_options(dustwake_cli PRIVATE ${DUSTWAKE_WARNINGS})
-  target_link_libraries(dustwake_cli PRIVATE dustwake nlohmann_json::nlohmann_json)
-  # `dustwake plot` and `report` run tools/dustwake_plot.py (Python 3 with matplotlib): found
-  # at ../share/dustwake/tools from the installed program, else in this source tree.
-  target_compile_definitions(dustwake_cli PRIVATE
-    DUSTWAKE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-    DUSTWAKE_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
+  target_link_libraries(dustwake_cli PRIVATE dustwake_cli_support dustwake nlohmann_json::nlohmann_json)
   # The installed command finds the installed libdustwake next to it (bin/../lib), so it
   # runs without LD_LIBRARY_PATH; the build tree's program keeps CMake's absolute RPATH.
   file(RELATIVE_PATH _dustwake_bin_to_lib ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})

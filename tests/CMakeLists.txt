@@ -28,6 +28,9 @@ else()
 
 file(GLOB DUSTWAKE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp)
+if(NOT DUSTWAKE_BUILD_CLI)  # the command's own layer is built only with the command
+  list(FILTER DUSTWAKE_TEST_SOURCES EXCLUDE REGEX "/test_cli_tables\\.cpp$")
+endif()
 add_executable(dustwake_tests ${DUSTWAKE_TEST_SOURCES})
 target_include_directories(dustwake_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(dustwake_tests PRIVATE ${DUSTWAKE_WARNINGS})
@@ -35,6 +38,9 @@ target_compile_definitions(dustwake_tests PRIVATE DUSTWAKE_SOURCE_DIR="${PROJECT
 # dustwake_c too: tests/test_capi.cpp checks the C API against the C++ engine.
 target_link_libraries(dustwake_tests PRIVATE dustwake dustwake_c doctest::doctest OpenMP::OpenMP_CXX
                       nlohmann_json::nlohmann_json)
+if(TARGET dustwake_cli_support)
+  target_link_libraries(dustwake_tests PRIVATE dustwake_cli_support)
+endif()
 doctest_discover_tests(dustwake_tests)
 
 # Installs this build into a temporary prefix and builds and runs a consumer project against

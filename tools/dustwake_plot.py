@@ -797,185 +797,6 @@ def na(section, statement, paper, why="not in this run"):
     return (section, statement, paper, why, "n/a")
 
 
-class Judge:
-    """SPEC 8.2's direct-entrainment statements from summary.json and dust_history.csv,
-    for a run without spec_8_2.md (the same statements and rules as src/io/spec_table.cpp)."""
-
-    def __init__(self, run):
-        self.run = run
-        self.classes = run.dust().get("classes") or []
-        self.hist = read_csv(run.file("dust_history.csv")) if run.has("dust_history.csv") else {}
-        self.histograms = run.dust().get("histograms") or []
-
-    def cls(self, um):
-        for k, c in enumerate(self.classes):
-            if abs(c["diameter_um"] - um) <= 1e-6 * um:
-                return k
-        return -1
-
-    def history(self, k, column, t):
-        t_s = self.hist.get("t_s") or []
-        col = self.hist.get("class%d_%s" % (k, column))
-        if not t_s or col is None:
-            return float("nan")
-        i = min(range(len(t_s)), key=lambda j: abs(t_s[j] - t))
-        step = t_s[1] - t_s[0] if len(t_s) > 1 else 0.0
-        return col[i] if abs(t_s[i] - t) <= step else float("nan")
-
-    def histogram(self, k, t, key):
-        step = (self.hist["t_s"][1] - self.hist["t_s"][0]) if len(self.hist.get("t_s", [])) > 1 \
-            else 1e-6
-        for h in self.histograms:
-            if h.get("size_class") == k and abs(h.get("time_s", -1e9) - t) <= step:
-                return h.get(key + "_fraction"), h.get(key + "_bin_m" if key == "height"
-                                                      else key + "_bin_mps")
-        return None, None
-
-    @staticmethod
-    def band(fraction, width, lo, hi):
-        return sum(f for b, f in enumerate(fraction)
-                   if b * width >= lo - 1e-9 and (b + 1) * width <= hi + 1e-9)
-
-    def statements(self):
-        S = "Mobilisation (Figs. 14, 16, 20)"
-        rows = []
-        k = self.cls(1)
-        what = "1 um: nothing mobilised at 2 s and 3 s"
-        if k >= 0:
-            f2, f3 = self.history(k, "mobilised_fraction", 2), self.history(k, "mobilised_fraction", 3)
-            have = math.isfinite(f2) and math.isfinite(f3)
-            rows.append((S, what, "0", pct(f2) + ", " + pct(f3) if have else "run shorter than 3 s",
-                         verdict(f2 == 0 and f3 == 0) if have else "n/a"))
-        else:
-            rows.append(na(S, what, "0"))
-        k = self.cls(10)
-        what = "10 um: lifted and suspended, except under the hub (none within 0.25 R)"
-        radius = self.run.radius()
-        f3 = self.history(k, "mobilised_fraction", 3) if k >= 0 else float("nan")
-        if k >= 0 and radius and not math.isfinite(f3):
-            rows.append((S, what, "lifted; none under the hub", "run shorter than 3 s", "n/a"))
-        elif k >= 0 and radius:
-            closest = self.classes[k].get("closest_lift_off_m", -1)
-            rmin = closest / radius if closest is not None and closest >= 0 else float("nan")
-            rows.append((S, what, "lifted; none under the hub",
-                         "%s mobilised; closest lift-off at r/R = %.3g" % (pct(f3), rmin),
-                         verdict(f3 > 0 and rmin > 0.25)))
-        else:
-            rows.append(na(S, what, "lifted; none under the hub"))
-        for column, meaning in (("mobilised_fraction", "moving now"),
-                                ("ever_mobilised_fraction", "lifted at least once")):
-            for t in (2.0, 3.0):
-                what = "100 um: the largest mobilised fraction (%s) at %g s" % (meaning, t)
-                fs = [self.history(k, column, t) for k in range(len(self.classes))]
-                if self.cls(100) < 0 or len(fs) < 2:
-                    rows.append(na(S, what, "100 um"))
-                    continue
-                if not all(math.isfinite(f) for f in fs):  # as src/io/spec_table.cpp says it
-                    rows.append((S, what, "100 um", "run shorter than %g s" % t, "n/a"))
-                    continue
-                best = max(range(len(fs)), key=lambda j: fs[j])
-                rows.append((S, what, "100 um", "%g um (%s)" % (
-                    round(self.classes[best]["diameter_um"], 6), pct(fs[best])),
-                    verdict(best == self.cls(100))))
-        what = "First mobilised in the order 100, 50, 500, 1000, 10 um"
-        order = (100, 50, 500, 1000, 10)
-        if all(self.cls(um) >= 0 for um in order):
-            firsts = []
-            for um in order:
-                t = self.classes[self.cls(um)].get("first_mobilised_s", -1)
-                firsts.append((t if t is not None and t >= 0 else float("inf"), um))
-            firsts.sort()
-            same = all(firsts[i][1] == order[i] and (i == 0 or firsts[i][0] > firsts[i - 1][0])
-                       for i in range(len(order)))
-            ours = ", ".join("%g (%s)" % (um, "%.3g s" % t if math.isfinite(t) else "never")
-                             for t, um in firsts)
-            rows.append((S, what, "100, 50, 500, 1000, 10", ours, verdict(same)))
-        else:
-            rows.append(na(S, what, "100, 50, 500, 1000, 10"))
-
-        H = "Heights at 3 s (Figs. 17, 18)"
-        heights, falling, previous, missing = [], True, float("inf"), False
-        for um in (10, 50, 100, 500, 1000):
-            k = self.cls(um)
-            if k < 0:
-                continue
-            h = self.history(k, "mean_height_m", 3)
-            heights.append("%g um: %.3g m" % (um, h))
-            missing = missing or not math.isfinite(h)
-            falling = falling and h < previous
-            previous = h
-        what = ("Larger particles stay lower (mean height of the mobilised at 3 s falls with "
-                "diameter from 10 um up)")
-        # An ordering needs two diameters at least: one alone "falls" trivially.
-        if len(heights) >= 2 and missing:
-            rows.append((H, what, "falls", "run shorter than 3 s", "n/a"))
-        else:
-            rows.append((H, what, "falls", ", ".join(heights), verdict(falling))
-                        if len(heights) >= 2 else na(H, what, "falls"))
-        for um, lo, hi, what, paper, target, rule in (
-                (10, 3.0, 4.0, "10 um between 3 and 4 m at 3 s (under 5%)", "< 5%", 0.05, 0),
-                (10, 4.5, 5.0, "10 um between 4.5 and 5 m at 3 s (0.55%; pass within a factor 3)",
-                 "0.55%", 0.0055, 1),
-                (100, 0.0, 0.5, "100 um concentrated within 0.5 m at 3 s (pass: at least 75%)",
-                 "concentrated", 0.75, 2),
-                (1000, 0.0, 0.25, "1000 um within 0.25 m at 3 s (pass: at least 90%)",
-                 "within 0.25 m", 0.90, 2)):
-            k = self.cls(um)
-            frac, width = self.histogram(k, 3.0, "height") if k >= 0 else (None, None)
-            if frac is None:
-                rows.append(na(H, what, paper))
-                continue
-            f = self.band(frac, width, lo, hi)
-            ok = f < target if rule == 0 else (target / 3 < f < 3 * target if rule == 1
-                                               else f >= target)
-            rows.append((H, what, paper, pct(f), verdict(ok)))
-
-        # Judged on the time-averaged speed (summary.json's mean_speed_fraction, the paper's
-        # "average velocities reached"), the instantaneous share beside it, as
-        # src/io/spec_table.cpp says it.
-        V = "Speeds at 3 s (Fig. 19)"
-        for um, what, target in (
-                (10, "10 um between 10 and 14 m/s at 3 s, time-averaged speed (about 23%; pass "
-                     "within 10 points)", 0.23),
-                (100, "100 um between 10 and 14 m/s at 3 s, time-averaged speed (about 35%; pass "
-                      "within 10 points)", 0.35)):
-            k = self.cls(um)
-            now, now_w = self.histogram(k, 3.0, "speed") if k >= 0 else (None, None)
-            avg, avg_w = self.histogram(k, 3.0, "mean_speed") if k >= 0 else (None, None)
-            paper = "%g%%" % (100 * target)
-            if now is None and avg is None:
-                rows.append(na(V, what, paper))
-                continue
-            inst = "instantaneous " + (pct(self.band(now, now_w, 10.0, 14.0)) if now is not None
-                                       else "n/a")
-            if avg is None:
-                rows.append((V, what, paper, "no time-averaged speeds (%s)" % inst, "n/a"))
-                continue
-            f = self.band(avg, avg_w, 10.0, 14.0)
-            rows.append((V, what, paper, "%s time-averaged (%s)" % (pct(f), inst),
-                         verdict(abs(f - target) <= 0.10)))
-        k = self.cls(1000)
-        what = ("1000 um mostly between 2 and 4 m/s at 3 s, time-averaged speed (the most "
-                "populated 2 m/s bin)")
-        now, _ = self.histogram(k, 3.0, "speed") if k >= 0 else (None, None)
-        avg, _ = self.histogram(k, 3.0, "mean_speed") if k >= 0 else (None, None)
-
-        def modal(frac):
-            mode = max(range(len(frac)), key=lambda b: frac[b])
-            return mode, "%d-%d m/s (%s)" % (2 * mode, 2 * mode + 2, pct(frac[mode]))
-
-        inst = "instantaneous " + (modal(now)[1] if now else "n/a")
-        if not now and not avg:
-            rows.append(na(V, what, "2-4 m/s"))
-        elif not avg:
-            rows.append((V, what, "2-4 m/s", "no time-averaged speeds (%s)" % inst, "n/a"))
-        else:
-            mode, text = modal(avg)
-            rows.append((V, what, "2-4 m/s", "%s time-averaged (%s)" % (text, inst),
-                         verdict(mode == 1)))
-        return rows
-
-
 def spec_md_rows(path):
     """The rows of a spec_8_2.md table: (statement, paper, dustwake, verdict)."""
     try:
@@ -1064,12 +885,15 @@ def spec_statements(run):
         r_out, g.get("azimuthal_max_radial_mps", float("nan"))), verdict(abs(r_out - 1.5) <= 0.3))
                 if finite(r_out) else na(W, what, "r/R near 1.5"))
 
-    # Mobilisation, heights, speeds: spec_8_2.md when the run wrote it, else judged here.
+    # Mobilisation, heights, speeds: judged once, by `dustwake run` (src/cli/spec_table.cpp)
+    # into spec_8_2.md; a run without it says so.
     if run.has("spec_8_2.md"):
         for statement, paper, ours, v in spec_md_rows(run.file("spec_8_2.md")):
             rows.append((direct_entrainment_section(statement), statement, paper, ours, v))
     else:
-        rows.extend(Judge(run).statements())
+        rows.append(na("Mobilisation, heights, speeds (Figs. 14-20)",
+                       "The direct-entrainment statements at 2 s and 3 s", "see SPEC 8.2",
+                       "no spec_8_2.md in this run (output.spec_table = true writes it)"))
 
     B = "Bombardment, 100 um, 2.2 s (section 5.3)"
     # The bombardment statements judge only a run with bombardment: one that rebounded or
@@ -1200,8 +1024,7 @@ def run_section(run, figure_dir):
     if is_reference_case(run):
         rows = spec_statements(run)
         counts = {v: sum(1 for r in rows if r[4] == v) for v in ("pass", "miss", "n/a")}
-        source = "spec_8_2.md and summary.json" if run.has("spec_8_2.md") else \
-            "summary.json and dust_history.csv"
+        source = "spec_8_2.md and summary.json" if run.has("spec_8_2.md") else "summary.json"
         out.append("<h3>SPEC 8.2: what the paper reports</h3><p>%d statements: %d pass, %d miss, "
                    "%d not judged (n/a) on this run. Values from %s.</p>"
                    % (len(rows), counts["pass"], counts["miss"], counts["n/a"], source))

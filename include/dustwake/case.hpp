@@ -140,7 +140,8 @@ struct OutputSettings {
   int grid_points = 61;           ///< output.grid_points: ground grid points per side, [3, 1001]
   bool wake_snapshot = true;      ///< output.wake_snapshot: write wake.vtp at the end
   /// output.spec_table: write spec_8_2.md, the paper's direct-entrainment statements (SPEC
-  /// 8.2) beside this run's numbers (for the Bo105 reference case with dust)
+  /// 8.2) beside this run's numbers (for the Bo105 reference case with dust); the command
+  /// `dustwake run` writes it, io::write_run does not
   bool spec_table = false;
 };
 

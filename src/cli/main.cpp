@@ -16,12 +16,13 @@
 #include "cli/arguments.hpp"
 #include "cli/interrupt.hpp"
 #include "cli/plotting.hpp"
+#include "cli/progress.hpp"
 #include "cli/report.hpp"
+#include "cli/spec_table.hpp"
 #include "dustwake/case.hpp"
 #include "dustwake/run.hpp"
 #include "dustwake/version.hpp"
 #include "io/atomic_file.hpp"
-#include "io/progress.hpp"
 #include "io/run_writer.hpp"
 
 namespace {
@@ -84,8 +85,8 @@ int run(const cli::Arguments& args) {
   // The progress line is made at the first report, when the planned total is known. On a
   // terminal a phase becomes the line's note (a printed line would break the redrawn one);
   // elsewhere each phase also gets a line of its own, so logs show where the time went.
-  const bool terminal = io::stdout_is_terminal();
-  std::unique_ptr<io::Progress> progress;
+  const bool terminal = cli::stdout_is_terminal();
+  std::unique_ptr<cli::Progress> progress;
   std::string phase;
   RunObserver observer;
   observer.on_phase = [&](const std::string& p) {
@@ -93,7 +94,7 @@ int run(const cli::Arguments& args) {
     if (!terminal || !progress) std::cout << p << "\n" << std::flush;
   };
   observer.on_progress = [&](double done, double total) {
-    if (!progress) progress = std::make_unique<io::Progress>(std::cout, terminal, total);
+    if (!progress) progress = std::make_unique<cli::Progress>(std::cout, terminal, total);
     progress->update(done, phase);
   };
   observer.should_stop = [] { return cli::interrupt_requested(); };
@@ -101,6 +102,12 @@ int run(const cli::Arguments& args) {
   RunResult result = run_case(c, observer);
   if (progress && !result.interrupted) progress->finish();
   progress.reset();  // ends an open terminal line before the report
+  // The SPEC 8.2 verdicts are the command's, not the library's; written before summary.json,
+  // whose presence means the run's tables are complete.
+  if (result.dust && c.output.spec_table)
+    io::write_file_atomically(
+        std::filesystem::path(args.out_dir) / "spec_8_2.md",
+        cli::spec_table_markdown(c, cli::direct_entrainment_statements(c, *result.dust)));
   io::write_run(args.out_dir, c, result);
   write_case_copy(args);
   cli::print_run_report(std::cout, c, result, args.out_dir);

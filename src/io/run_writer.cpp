@@ -15,7 +15,6 @@
 #include "io/atomic_file.hpp"
 #include "io/csv_writer.hpp"
 #include "io/pilot_view_csv.hpp"
-#include "io/spec_table.hpp"
 #include "io/vtp_writer.hpp"
 
 namespace dustwake::io {
@@ -397,9 +396,6 @@ void write_run(const std::filesystem::path& dir, const Case& c, const RunResult&
   write_file_atomically(dir / "groundwash.csv", groundwash_csv(result.groundwash));
   write_file_atomically(dir / "radial_velocity.csv", radial_velocity_csv(result));
   if (result.dust) write_dust(dir, c, *result.dust);
-  if (result.dust && c.output.spec_table)
-    write_file_atomically(dir / "spec_8_2.md",
-                          spec_table_markdown(c, direct_entrainment_statements(c, *result.dust)));
   write_file_atomically(dir / "summary.json", summary_text(run_summary(c, result)));
   if (c.output.wake_snapshot) {
     std::string vtp;

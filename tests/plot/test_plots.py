@@ -10,8 +10,8 @@ TEST is one of:
              it drew (figures.json) spans what the run's own files hold
   skipped    figures whose inputs are absent are skipped and named; dust_population.csv and
              a summary with ground_effect, when present, give their figures
-  report     the report of the run (with and without spec_8_2.md) lists every SPEC 8.2
-             statement and embeds the figures
+  report     the report of the run lists every SPEC 8.2 statement (the direct-entrainment
+             ones from spec_8_2.md, one n/a row without it) and embeds the figures
   no_rotor   a run without a rotor plots and reports, skipping the rotor's figures
   errors     a missing run directory, a directory without summary.json, a malformed file and
              a Python without matplotlib give clear errors and their exit statuses
@@ -58,6 +58,9 @@ SPEC_8_2_PHRASES = [
     "1.3333", "1.1250", "1.0667", "1.0286", "1.0159", "z/R = 0.5", "z/R = 2",
     # Groundwash
     "Very small under the disk", "about 32 m/s", "r/R = 1.5",
+]
+# The direct-entrainment statements: in the report only from the run's spec_8_2.md.
+SPEC_8_2_DIRECT_PHRASES = [
     # Mobilisation
     "1 um: nothing mobilised at 2 s and 3 s", "10 um: lifted and suspended, except under the hub",
     "100 um: the largest mobilised fraction", "First mobilised in the order 100, 50, 500, 1000, 10",
@@ -67,6 +70,8 @@ SPEC_8_2_PHRASES = [
     # Speeds at 3 s
     "10 um between 10 and 14 m/s", "100 um between 10 and 14 m/s",
     "1000 um mostly between 2 and 4 m/s",
+]
+SPEC_8_2_PHRASES += [
     # Bombardment
     "Direct entrainment from about 0.38 s", "Bombardment about 0.10 s after",
     "Exponential growth after about 1 s", "About 1.7e7 particles at 2.2 s", "Speeds up to 34 m/s",
@@ -433,7 +438,9 @@ def check_report(path, with_spec_md):
         page = f.read()
     check(page.startswith("<!DOCTYPE html>"), path + " is not an HTML page")
     check("SPEC 8.2" in page, "the report has no SPEC 8.2 table")
-    missing = [p for p in SPEC_8_2_PHRASES if p not in page]
+    phrases = SPEC_8_2_PHRASES + (SPEC_8_2_DIRECT_PHRASES if with_spec_md else
+                                  ["no spec_8_2.md in this run"])
+    missing = [p for p in phrases if p not in page]
     check(not missing, "the report lacks SPEC 8.2 statements: " + "; ".join(missing))
     check(page.count("data:image/png;base64,") >= len(EXPECTED),
           "the report embeds %d figures" % page.count("data:image/png;base64,"))
@@ -464,7 +471,7 @@ def test_report(binary, work):
     check(rc == 0, "dustwake report exited %d" % rc)
     check_report(os.path.join(d, "report.html"), True)
     from_cpp = table_rows(os.path.join(d, "report.html"))
-    # Without spec_8_2.md the table is built from summary.json (and dust_history.csv).
+    # Without spec_8_2.md the direct-entrainment statements are not judged again: one n/a row.
     os.remove(os.path.join(d, "spec_8_2.md"))
     out = os.path.join(work, "two_runs.html")
     rc, text = run([binary, "report", d, os.path.join(work, "run"), "--out", out])
@@ -474,51 +481,13 @@ def test_report(binary, work):
     check(rc == 0, "dustwake report exited %d" % rc)
     check_report(out, False)
     # The 0.3 s run is shorter than the 2 s and 3 s the direct-entrainment statements are
-    # about: the C++ table (spec_8_2.md) and the report's own judge must say so alike, n/a
-    # with "run shorter than ...", never a nan or a miss.
-    from_py = table_rows(out)
-    check(len(from_cpp) == len(from_py) > 0, "%d rows from spec_8_2.md, %d from the report's "
-          "judge" % (len(from_cpp), len(from_py)))
-    differ = [(a, b) for a, b in zip(from_cpp, from_py) if a != b]
-    check(not differ, "spec_8_2.md and the report's judge disagree: %r" % differ[:3])
+    # about: spec_8_2.md says so, n/a with "run shorter than ...", never a nan or a miss.
     short = [r for r in from_cpp if r[1].startswith("run shorter than")]
     # 100 um largest at 2 s and 3 s (two definitions each), larger particles stay lower
     check(len(short) == 5 and all(r[2] == "na" for r in short),
           "rows of a run shorter than their time: %r" % short)
     for statement, ours, v in from_cpp:
         check("nan" not in ours, "a nan in the table: %s | %s" % (statement, ours))
-    # The speed rows at 3 s, judged by the report's judge on time-averaged speeds, from a
-    # summary.json given the synthetic histograms of tests/test_io.cpp's "spec table: the
-    # speed statements are judged on the time-averaged speed": the same cells as
-    # src/io/spec_table.cpp writes there.
-    d = copy_run(work, "speeds")
-    os.remove(os.path.join(d, "spec_8_2.md"))
-    with open(os.path.join(d, "summary.json")) as f:
-        summary = json.load(f)
-    summary["dust"]["classes"] = [{"diameter_um": um} for um in (10, 100, 1000)]
-    summary["dust"]["histograms"] = [
-        {"time_s": 3.0, "size_class": k, "speed_bin_mps": 2.0, "speed_fraction": now,
-         "mean_speed_bin_mps": 2.0, "mean_speed_fraction": avg}
-        for k, now, avg in ((0, [0.5, 0, 0, 0, 0, 0.3, 0.2], [0.75, 0, 0, 0, 0, 0.25]),
-                            (1, [1.0], [0.5, 0.2, 0, 0, 0, 0.1, 0.2]),
-                            (2, [0.6, 0.4], [0.3, 0.7]))]
-    with open(os.path.join(d, "summary.json"), "w") as f:
-        json.dump(summary, f)
-    out = os.path.join(work, "speeds.html")
-    rc, text = run([binary, "report", d, "--out", out])
-    check(rc == 0, "dustwake report of the synthetic speeds exited %d: %s" % (rc, text[-500:]))
-    speeds = {a.split(" at 3 s")[0]: (a, b, v) for a, b, v in table_rows(out)
-              if " m/s at 3 s" in a}
-    for key, ours in (("10 um between 10 and 14 m/s",
-                       "25.00% time-averaged (instantaneous 50.00%)"),
-                      ("100 um between 10 and 14 m/s",
-                       "30.00% time-averaged (instantaneous 0.00%)"),
-                      ("1000 um mostly between 2 and 4 m/s",
-                       "2-4 m/s (70.00%) time-averaged (instantaneous 0-2 m/s (60.00%))")):
-        check(key in speeds, "no row %r in the synthetic report: %r" % (key, list(speeds)))
-        statement, got, v = speeds[key]
-        check("time-averaged speed" in statement, "%r names no measure" % statement)
-        check((got, v) == (ours, "pass"), "%s: %r %s, expected %r pass" % (key, got, v, ours))
 
 
 def test_no_rotor(binary, work):

@@ -1,5 +1,5 @@
 // Implementation of Progress and stdout_is_terminal().
-#include "io/progress.hpp"
+#include "cli/progress.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -14,7 +14,7 @@
 #include <unistd.h>
 #endif
 
-namespace dustwake::io {
+namespace dustwake::cli {
 namespace {
 
 constexpr int kBarWidth = 20;
@@ -168,4 +168,4 @@ bool stdout_is_terminal() {
 #endif
 }
 
-}  // namespace dustwake::io
+}  // namespace dustwake::cli

@@ -15,7 +15,7 @@
 #include <ostream>
 #include <string>
 
-namespace dustwake::io {
+namespace dustwake::cli {
 
 class Progress {
  public:
@@ -63,4 +63,4 @@ class Progress {
 /// progress line is appropriate.
 bool stdout_is_terminal();
 
-}  // namespace dustwake::io
+}  // namespace dustwake::cli

@@ -12,7 +12,7 @@
 #include "dustwake/case.hpp"
 #include "dustwake/run.hpp"
 
-namespace dustwake::io {
+namespace dustwake::cli {
 
 struct SpecStatement {
   std::string statement;  ///< what the paper says
@@ -28,4 +28,4 @@ std::vector<SpecStatement> direct_entrainment_statements(const Case& c, const Du
 /// The statements as a Markdown table, with a heading naming the case.
 std::string spec_table_markdown(const Case& c, const std::vector<SpecStatement>& rows);
 
-}  // namespace dustwake::io
+}  // namespace dustwake::cli
