@@ -20,6 +20,8 @@
 #include "dustwake/simulation.hpp"
 #include "dustwake/state.hpp"
 
+#include "case/key_ranges.hpp"
+
 struct dw_sim {
   std::string case_text;             // what the handle was created from (for checkpoints)
   std::string case_name;             // its file name, or "<string>", for messages
@@ -93,6 +95,33 @@ inline void require_vector3(const double* v, const char* name, double limit = IN
     if (std::abs(v[k]) > limit)
       fail(DW_ERR_ARGUMENT, component + " = " + number(v[k]) + " " + unit +
                                 " is out of range [-" + number(limit) + ", " + number(limit) + "]");
+  }
+}
+
+// A setter's value against its case key's fixed range (src/case/key_ranges.cpp, as a case
+// file is checked): the message names the argument, the key and the range.
+inline void require_in_key_range(double v, const char* name, const char* key) {
+  require_finite(v, name);
+  const dustwake::key_range::Range& r = dustwake::case_key_range(key).range;
+  if (!r.contains(v))
+    fail(DW_ERR_ARGUMENT, std::string(name) + " = " + number(v) + " is out of range: " + key +
+                              " must be " + r.describe());
+}
+
+// A 3-vector against its case key's fixed ranges: each component's, and the third's own (z);
+// messages name the component, "name[k]".
+inline void require_vector3_in_key_range(const double* v, const char* name, const char* key) {
+  require_pointer(v, name);
+  const dustwake::KeyRange& r = dustwake::case_key_range(key);
+  for (int k = 0; k < 3; ++k) {
+    const std::string component = std::string(name) + "[" + std::to_string(k) + "]";
+    require_finite(v[k], component.c_str());
+    const auto out = [&](const dustwake::key_range::Range& range, const char* which) {
+      fail(DW_ERR_ARGUMENT, component + " = " + number(v[k]) + " is out of range: " + key +
+                                which + " must be " + range.describe());
+    };
+    if (!r.range.contains(v[k])) out(r.range, k == 2 ? " (each component)" : "");
+    if (k == 2 && !r.z.contains(v[k])) out(r.z, " (z)");
   }
 }
 

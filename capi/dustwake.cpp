@@ -503,11 +503,7 @@ dw_status dw_sim_rotor_loads(const dw_sim* sim, size_t rotor, double* thrust_N, 
 dw_status dw_sim_set_collective(dw_sim* sim, size_t rotor, double collective_deg) {
   return guard(sim, "dw_sim_set_collective", Access::write, [&] {
     const std::size_t r = checked_rotor(*sim, rotor);
-    require_finite(collective_deg, "collective_deg");
-    // The range of rotor.N.collective_deg in a case.
-    if (collective_deg < -20.0 || collective_deg > 40.0)
-      fail(DW_ERR_ARGUMENT, "collective_deg = " + number(collective_deg) +
-                                " is out of range [-20, 40] deg");
+    require_in_key_range(collective_deg, "collective_deg", "rotor.N.collective_deg");
     sim->sim().set_collective_deg(r, collective_deg);
   });
 }
@@ -525,7 +521,7 @@ dw_status dw_sim_set_hub_motion(dw_sim* sim, size_t rotor, const double position
   return guard(sim, "dw_sim_set_hub_motion", Access::write, [&] {
     const std::size_t r = checked_rotor(*sim, rotor);
     require_vector3(position_m, "position_m");
-    require_vector3(velocity_mps, "velocity_mps", 1000.0, "m/s");  // rotor.N.hub_velocity_mps's range
+    require_vector3_in_key_range(velocity_mps, "velocity_mps", "rotor.N.hub_velocity_mps");
     if (sim->held().ground.images && !(position_m[2] > 0.0))
       fail(DW_ERR_ARGUMENT, "position_m[2] = " + number(position_m[2]) +
                                 " m: with ground images the hub must be above the ground, z > 0");
@@ -570,10 +566,7 @@ dw_status dw_sim_hub_attitude(const dw_sim* sim, size_t rotor, double roll_pitch
 dw_status dw_sim_set_rpm(dw_sim* sim, size_t rotor, double rpm) {
   return guard(sim, "dw_sim_set_rpm", Access::write, [&] {
     const std::size_t r = checked_rotor(*sim, rotor);
-    require_finite(rpm, "rpm");
-    // The range of rotor.N.rpm in a case.
-    if (!(rpm > 0.0) || rpm > 1e5)
-      fail(DW_ERR_ARGUMENT, "rpm = " + number(rpm) + " is out of range (0, 1e5]");
+    require_in_key_range(rpm, "rpm", "rotor.N.rpm");
     sim->sim().set_rpm(r, rpm);
   });
 }

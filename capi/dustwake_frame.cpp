@@ -12,9 +12,6 @@
 namespace dustwake::capi {
 namespace {
 
-// The range of air.wind_mps in a case (src/case/case_parser.cpp).
-constexpr double kMaxWind_mps = 100.0;
-
 // requested - simulated, never below 0: a step may end up to kTimeSlack_s past the target.
 double behind(const dw_sim& s) { return std::max(0.0, s.requested_s - s.sim().time()); }
 
@@ -37,7 +34,7 @@ extern "C" {
 
 dw_status dw_sim_set_wind(dw_sim* sim, const double wind_mps[3]) {
   return guard(sim, "dw_sim_set_wind", Access::write, [&] {
-    require_vector3(wind_mps, "wind_mps", kMaxWind_mps, "m/s (as air.wind_mps)");
+    require_vector3_in_key_range(wind_mps, "wind_mps", "air.wind_mps");
     sim->engine->set_wind({wind_mps[0], wind_mps[1], wind_mps[2]});
   });
 }

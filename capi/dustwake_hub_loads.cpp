@@ -7,14 +7,6 @@ using namespace dustwake::capi;
 
 namespace {
 
-// The range of rotor.N.cyclic_1c_deg and rotor.N.cyclic_1s_deg in a case.
-void require_cyclic(double v, const char* name) {
-  require_finite(v, name);
-  if (std::abs(v) > 20.0)
-    fail(DW_ERR_ARGUMENT, std::string(name) + " = " + number(v) +
-                              " is out of range [-20, 20] deg (as rotor.N." + name + ")");
-}
-
 void copy_out(const dustwake::Vec3Array& from, double* to) {
   for (int k = 0; k < 3; ++k) to[k] = from[k];
 }
@@ -27,8 +19,8 @@ dw_status dw_sim_set_cyclic(dw_sim* sim, size_t rotor, double cyclic_1c_deg,
                             double cyclic_1s_deg) {
   return guard(sim, "dw_sim_set_cyclic", Access::write, [&] {
     const std::size_t r = checked_rotor(*sim, rotor);
-    require_cyclic(cyclic_1c_deg, "cyclic_1c_deg");
-    require_cyclic(cyclic_1s_deg, "cyclic_1s_deg");
+    require_in_key_range(cyclic_1c_deg, "cyclic_1c_deg", "rotor.N.cyclic_1c_deg");
+    require_in_key_range(cyclic_1s_deg, "cyclic_1s_deg", "rotor.N.cyclic_1s_deg");
     sim->sim().set_cyclic_deg(r, cyclic_1c_deg, cyclic_1s_deg);
   });
 }

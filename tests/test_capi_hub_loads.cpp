@@ -103,7 +103,7 @@ TEST_CASE("capi cyclic: the case's cyclic is read back, set, refused out of rang
   CHECK(c1 == doctest::Approx(1.5).epsilon(1e-15));
   CHECK(s1 == doctest::Approx(-0.5).epsilon(1e-15));
   CHECK(dw_sim_set_cyclic(sim, 0, 20.5, 0.0) == DW_ERR_ARGUMENT);
-  CHECK(std::string(dw_last_error(sim)).find("cyclic_1c_deg = 20.5 is out of range [-20, 20]") !=
+  CHECK(std::string(dw_last_error(sim)).find("cyclic_1c_deg = 20.5 is out of range: rotor.N.cyclic_1c_deg must be in [-20, 20]") !=
         std::string::npos);
   CHECK(dw_sim_set_cyclic(sim, 0, 0.0, std::numeric_limits<double>::quiet_NaN()) == DW_ERR_ARGUMENT);
   CHECK(dw_sim_set_cyclic(sim, 1, 0.0, 0.0) == DW_ERR_ARGUMENT);

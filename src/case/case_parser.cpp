@@ -16,6 +16,8 @@
 
 #include <toml++/toml.h>
 
+#include "case/key_range.hpp"
+#include "case/key_ranges.hpp"
 #include "case/key_schema.hpp"
 #include "case/overrides.hpp"
 #include "case/presets.hpp"
@@ -24,50 +26,7 @@
 namespace dustwake {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::string format_number(double x) {
-  std::ostringstream os;
-  os << x;  // %g style: 1e5 -> 100000, 1e-10 -> 1e-10
-  return os.str();
-}
-
-/// An allowed interval of values; either end may be open or infinite.
-struct Range {
-  double lo = -kInf;
-  double hi = kInf;
-  bool lo_open = false;
-  bool hi_open = false;
-  std::string note;  ///< why the range is what it is, where that is not obvious
-
-  bool contains(double x) const {
-    return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
-  }
-
-  /// Completes "must be ...": "in (0, 100000]", ">= 0", "< 5".
-  std::string describe() const {
-    std::string s;
-    if (hi == kInf) {
-      s = (lo_open ? "> " : ">= ") + format_number(lo);
-    } else if (lo == -kInf) {
-      s = (hi_open ? "< " : "<= ") + format_number(hi);
-    } else {
-      s = std::string("in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " +
-          format_number(hi) + (hi_open ? ")" : "]");
-    }
-    return note.empty() ? s : s + " (" + note + ")";
-  }
-};
-
-Range closed(double lo, double hi) { return {lo, hi, false, false, {}}; }     // [lo, hi]
-Range left_open(double lo, double hi) { return {lo, hi, true, false, {}}; }   // (lo, hi]
-Range right_open(double lo, double hi) { return {lo, hi, false, true, {}}; }  // [lo, hi)
-Range open(double lo, double hi) { return {lo, hi, true, true, {}}; }         // (lo, hi)
-Range any_finite() { return {}; }
-Range with_note(Range r, std::string note) {
-  r.note = std::move(note);
-  return r;
-}
+using namespace key_range;
 
 /// A value as the user wrote it, for messages: 1.5, "x", [ 0, 0, -1 ].
 std::string show(const toml::node& n) {
@@ -109,7 +68,8 @@ class Reporter {
 
 /// Reads the keys of one table (which may be absent: then every key takes its default).
 /// Every key asked for must be in the key schema, and finish() checks every schema key was
-/// asked for, so key_schema.cpp and the readers below cannot drift apart.
+/// asked for, so key_schema.cpp and the readers below cannot drift apart. A numeric key read
+/// without a range takes its fixed range from key_ranges.cpp.
 class Section {
  public:
   Section(const Reporter& reporter, const toml::table* table, std::string prefix,
@@ -117,6 +77,7 @@ class Section {
       : reporter_(reporter),
         table_(table),
         prefix_(std::move(prefix)),
+        kind_(kind),
         keys_(case_table_keys(kind)),
         read_(keys_.size(), false) {}
 
@@ -130,6 +91,30 @@ class Section {
       throw std::logic_error("case parser reads '" + full(key) + "', not in the key schema");
     read_[static_cast<std::size_t>(it - keys_.begin())] = true;
     return table_ ? table_->get(key) : nullptr;
+  }
+
+  double number(const std::string& key, double fallback) {
+    return number(key, fallback, fixed(key).range);
+  }
+  std::optional<double> optional_number(const std::string& key) {
+    return optional_number(key, fixed(key).range);
+  }
+  std::int64_t integer(const std::string& key, std::int64_t fallback) {
+    return integer(key, fallback, fixed(key).range);
+  }
+  Vec3Array vec3(const std::string& key, const Vec3Array& fallback) {
+    const KeyRange& r = fixed(key);
+    return vec3(key, fallback, r.range, r.z);
+  }
+  std::vector<double> number_list(const std::string& key, const std::vector<double>& fallback,
+                                  bool may_be_empty = false) {
+    return number_list(key, fallback, fixed(key).range, may_be_empty);
+  }
+  std::array<double, 2> vec2(const std::string& key, const std::array<double, 2>& fallback) {
+    return vec2(key, fallback, fixed(key).range);
+  }
+  std::vector<std::array<double, 2>> vec2_list(const std::string& key) {
+    return vec2_list(key, fixed(key).range);
   }
 
   double number(const std::string& key, double fallback, const Range& range) {
@@ -285,6 +270,11 @@ class Section {
   }
 
  private:
+  const KeyRange& fixed(const std::string& key) const {
+    if (const KeyRange* r = find_key_range(kind_, key)) return *r;
+    throw std::logic_error("case parser reads '" + full(key) + "' with no range in key_ranges.cpp");
+  }
+
   double to_number(const std::string& key, const toml::node& n) const {
     if (const toml::value<double>* d = n.as_floating_point()) return d->get();
     if (const toml::value<std::int64_t>* i = n.as_integer()) return static_cast<double>(i->get());
@@ -315,6 +305,7 @@ class Section {
   const Reporter& reporter_;
   const toml::table* table_;
   std::string prefix_;
+  CaseTable kind_;
   const std::vector<std::string>& keys_;
   std::vector<bool> read_;
 };
@@ -322,10 +313,10 @@ class Section {
 RunSettings read_run(const Reporter& rep, const toml::table* table) {
   Section s(rep, table, "run.", CaseTable::run);
   RunSettings r;
-  r.duration_s = s.number("duration_s", r.duration_s, left_open(0, 3600));
+  r.duration_s = s.number("duration_s", r.duration_s);
   r.seed = static_cast<std::uint64_t>(
-      s.integer("seed", static_cast<std::int64_t>(r.seed), closed(0, kInf)));
-  r.threads = static_cast<int>(s.integer("threads", r.threads, closed(0, 1024)));
+      s.integer("seed", static_cast<std::int64_t>(r.seed)));
+  r.threads = static_cast<int>(s.integer("threads", r.threads));
   s.finish();
   return r;
 }
@@ -333,10 +324,10 @@ RunSettings read_run(const Reporter& rep, const toml::table* table) {
 AirSettings read_air(const Reporter& rep, const toml::table* table) {
   Section s(rep, table, "air.", CaseTable::air);
   AirSettings a;
-  a.density_kg_m3 = s.number("density_kg_m3", a.density_kg_m3, left_open(0, 10));
-  a.viscosity_pa_s = s.number("viscosity_pa_s", a.viscosity_pa_s, left_open(0, 1e-3));
-  a.gravity_mps2 = s.number("gravity_mps2", a.gravity_mps2, closed(0, 100));
-  a.wind_mps = s.vec3("wind_mps", a.wind_mps, closed(-100, 100), any_finite());
+  a.density_kg_m3 = s.number("density_kg_m3", a.density_kg_m3);
+  a.viscosity_pa_s = s.number("viscosity_pa_s", a.viscosity_pa_s);
+  a.gravity_mps2 = s.number("gravity_mps2", a.gravity_mps2);
+  a.wind_mps = s.vec3("wind_mps", a.wind_mps);
   s.finish();
   return a;
 }
@@ -345,13 +336,13 @@ AirfoilPolar read_airfoil(const Reporter& rep, const toml::table* table,
                           const std::string& prefix) {
   Section s(rep, table, prefix, CaseTable::airfoil);
   AirfoilPolar p;
-  p.lift_slope_per_rad = s.number("lift_slope_per_rad", p.lift_slope_per_rad, left_open(0, 10));
-  p.zero_lift_deg = s.number("zero_lift_deg", p.zero_lift_deg, closed(-10, 10));
-  p.cl_max = s.number("cl_max", p.cl_max, left_open(0, 3));
-  p.cl_min = s.number("cl_min", p.cl_min, right_open(-3, 0));
-  p.cd0 = s.number("cd0", p.cd0, closed(0, 0.5));
-  p.cd1 = s.number("cd1", p.cd1, closed(-1, 1));
-  p.cd2 = s.number("cd2", p.cd2, closed(0, 10));
+  p.lift_slope_per_rad = s.number("lift_slope_per_rad", p.lift_slope_per_rad);
+  p.zero_lift_deg = s.number("zero_lift_deg", p.zero_lift_deg);
+  p.cl_max = s.number("cl_max", p.cl_max);
+  p.cl_min = s.number("cl_min", p.cl_min);
+  p.cd0 = s.number("cd0", p.cd0);
+  p.cd1 = s.number("cd1", p.cd1);
+  p.cd2 = s.number("cd2", p.cd2);
   s.finish();
   return p;
 }
@@ -362,13 +353,13 @@ RotorSpec read_rotor(const Reporter& rep, const toml::table& table, std::size_t 
   Section s(rep, &table, "rotor." + n + ".", CaseTable::rotor);
   RotorSpec r;
   r.name = s.text("name", "rotor" + n);
-  r.blades = static_cast<int>(s.integer("blades", r.blades, closed(1, 12)));
-  r.radius_m = s.number("radius_m", r.radius_m, left_open(0, 100));
+  r.blades = static_cast<int>(s.integer("blades", r.blades));
+  r.radius_m = s.number("radius_m", r.radius_m);
   r.chord_m = s.number("chord_m", r.chord_m,
-                       with_note(open(0, r.radius_m), "less than " + s.full("radius_m")));
-  r.root_cutout = s.number("root_cutout", r.root_cutout, closed(0, 0.9));
-  r.twist_deg = s.number("twist_deg", r.twist_deg, closed(-45, 45));
-  r.rpm = s.number("rpm", r.rpm, left_open(0, 1e5));
+                       with_note(open_interval(0, r.radius_m), "less than " + s.full("radius_m")));
+  r.root_cutout = s.number("root_cutout", r.root_cutout);
+  r.twist_deg = s.number("twist_deg", r.twist_deg);
+  r.rpm = s.number("rpm", r.rpm);
   r.rotation = s.choice<Rotation>("rotation", r.rotation,
                                   {{"ccw", Rotation::ccw}, {"cw", Rotation::cw}});
   // With images the ground is a mirror plane: a hub on it would sit on its own image.
@@ -377,19 +368,19 @@ RotorSpec read_rotor(const Reporter& rep, const toml::table& table, std::size_t 
                                                           "when ground.images = true")
                           : with_note(closed(0, kInf), "the ground is at z = 0");
   r.hub_m = s.vec3("hub_m", r.hub_m, any_finite(), hub_z);
-  r.hub_velocity_mps = s.vec3("hub_velocity_mps", r.hub_velocity_mps, any_finite(), any_finite());
-  r.azimuth0_deg = s.number("azimuth0_deg", r.azimuth0_deg, any_finite());
-  r.collective_deg = s.optional_number("collective_deg", closed(-20, 40));
-  r.trim_thrust_N = s.optional_number("trim_thrust_N", left_open(0, 1e7));
+  r.hub_velocity_mps = s.vec3("hub_velocity_mps", r.hub_velocity_mps);
+  r.azimuth0_deg = s.number("azimuth0_deg", r.azimuth0_deg);
+  r.collective_deg = s.optional_number("collective_deg");
+  r.trim_thrust_N = s.optional_number("trim_thrust_N");
   if (r.collective_deg && r.trim_thrust_N)
     s.fail_table("rotor." + n + ": set only one of collective_deg and trim_thrust_N, not both");
   if (!r.collective_deg && !r.trim_thrust_N)
     s.fail_table("rotor." + n + ": set one of collective_deg (fixed collective) or "
                  "trim_thrust_N (collective trimmed to that thrust)");
-  r.collective_ref = s.number("collective_ref", r.collective_ref, closed(0, 1));
-  r.cyclic_1c_deg = s.number("cyclic_1c_deg", r.cyclic_1c_deg, closed(-20, 20));
-  r.cyclic_1s_deg = s.number("cyclic_1s_deg", r.cyclic_1s_deg, closed(-20, 20));
-  r.stations = static_cast<int>(s.integer("stations", r.stations, closed(10, 100)));
+  r.collective_ref = s.number("collective_ref", r.collective_ref);
+  r.cyclic_1c_deg = s.number("cyclic_1c_deg", r.cyclic_1c_deg);
+  r.cyclic_1s_deg = s.number("cyclic_1s_deg", r.cyclic_1s_deg);
+  r.stations = static_cast<int>(s.integer("stations", r.stations));
   r.airfoil = read_airfoil(rep, s.subtable("airfoil"), s.full("airfoil."));
   s.finish();
   return r;
@@ -398,19 +389,19 @@ RotorSpec read_rotor(const Reporter& rep, const toml::table& table, std::size_t 
 WakeSettings read_wake(const Reporter& rep, const toml::table* table) {
   Section s(rep, table, "wake.", CaseTable::wake);
   WakeSettings w;
-  w.azimuth_step_deg = s.number("azimuth_step_deg", w.azimuth_step_deg, closed(1, 45));
-  w.turns = s.number("turns", w.turns, left_open(0, 200));
+  w.azimuth_step_deg = s.number("azimuth_step_deg", w.azimuth_step_deg);
+  w.turns = s.number("turns", w.turns);
   w.trailed = s.choice<TrailedModel>(
       "trailed", w.trailed,
       {{"tip_root", TrailedModel::tip_root}, {"full_sheet", TrailedModel::full_sheet}});
-  w.near_wake_deg = s.number("near_wake_deg", w.near_wake_deg, closed(0, 360));
-  w.far_wake_turns = s.number("far_wake_turns", w.far_wake_turns, closed(0, 200));
+  w.near_wake_deg = s.number("near_wake_deg", w.near_wake_deg);
+  w.far_wake_turns = s.number("far_wake_turns", w.far_wake_turns);
   w.ground_jet = s.boolean("ground_jet", w.ground_jet);
-  w.core_radius_chords = s.number("core_radius_chords", w.core_radius_chords, left_open(0, 5));
-  w.squire_delta = s.number("squire_delta", w.squire_delta, closed(1, 1e4));
-  w.rtol = s.number("rtol", w.rtol, closed(1e-10, 1e-1));
-  w.atol_m = s.number("atol_m", w.atol_m, closed(1e-12, 1));
-  w.max_substeps = long(s.integer("max_substeps", w.max_substeps, closed(1, 1e6)));
+  w.core_radius_chords = s.number("core_radius_chords", w.core_radius_chords);
+  w.squire_delta = s.number("squire_delta", w.squire_delta);
+  w.rtol = s.number("rtol", w.rtol);
+  w.atol_m = s.number("atol_m", w.atol_m);
+  w.max_substeps = long(s.integer("max_substeps", w.max_substeps));
   w.start = s.choice<WakeStart>(
       "start", w.start,
       {{"prescribed", WakeStart::prescribed}, {"impulsive", WakeStart::impulsive}});
@@ -418,7 +409,7 @@ WakeSettings read_wake(const Reporter& rep, const toml::table* table) {
                                      {{"direct", VelocitySum::direct},
                                       {"tree", VelocitySum::tree},
                                       {"auto", VelocitySum::automatic}});
-  w.tree_theta = s.number("tree_theta", w.tree_theta, left_open(0, 1));
+  w.tree_theta = s.number("tree_theta", w.tree_theta);
   s.finish();
   return w;
 }
@@ -427,7 +418,7 @@ GroundSettings read_ground(const Reporter& rep, const toml::table* table) {
   Section s(rep, table, "ground.", CaseTable::ground);
   GroundSettings g;
   g.images = s.boolean("images", g.images);
-  g.bl_thickness_m = s.optional_number("bl_thickness_m", left_open(0, 10));
+  g.bl_thickness_m = s.optional_number("bl_thickness_m");
   s.finish();
   return g;
 }
@@ -435,9 +426,9 @@ GroundSettings read_ground(const Reporter& rep, const toml::table* table) {
 OutputSettings read_output(const Reporter& rep, const toml::table* table) {
   Section s(rep, table, "output.", CaseTable::output);
   OutputSettings o;
-  o.average_turns = s.number("average_turns", o.average_turns, left_open(0, 200));
-  o.grid_extent_over_R = s.number("grid_extent_over_R", o.grid_extent_over_R, left_open(0, 100));
-  o.grid_points = static_cast<int>(s.integer("grid_points", o.grid_points, closed(3, 1001)));
+  o.average_turns = s.number("average_turns", o.average_turns);
+  o.grid_extent_over_R = s.number("grid_extent_over_R", o.grid_extent_over_R);
+  o.grid_points = static_cast<int>(s.integer("grid_points", o.grid_points));
   o.wake_snapshot = s.boolean("wake_snapshot", o.wake_snapshot);
   o.spec_table = s.boolean("spec_table", o.spec_table);
   s.finish();
@@ -447,26 +438,24 @@ OutputSettings read_output(const Reporter& rep, const toml::table* table) {
 GroundEffectSweep read_ground_effect(const Reporter& rep, const toml::table* table) {
   Section s(rep, table, "ground_effect.", CaseTable::ground_effect);
   GroundEffectSweep g;
-  g.z_over_R = s.number_list("z_over_R", g.z_over_R, closed(0.3, 20));
-  g.revolutions = s.number("revolutions", g.revolutions, left_open(0, 200));
+  g.z_over_R = s.number_list("z_over_R", g.z_over_R);
+  g.revolutions = s.number("revolutions", g.revolutions);
   s.finish();
   return g;
 }
 
 constexpr double kMicro = 1e-6;
-const Range kDiameterUm = closed(0.1, 1e4);
 
 BedSettings read_dust_bed(const Reporter& rep, const toml::table* table, double delta) {
   Section s(rep, table, "dust.bed.", CaseTable::dust_bed);
   BedSettings b;
-  b.size_m = s.number("size_m", b.size_m, left_open(0, 1e4));
-  b.particles = long(s.integer("particles", b.particles, closed(0, 1e8)));
-  if (s.raw("center_m")) b.center_m = s.vec2("center_m", {0.0, 0.0}, any_finite());
+  b.size_m = s.number("size_m", b.size_m);
+  b.particles = long(s.integer("particles", b.particles));
+  if (s.raw("center_m")) b.center_m = s.vec2("center_m", {0.0, 0.0});
   b.weights = s.choice<BedWeights>("weights", b.weights,
                                    {{"unit", BedWeights::unit}, {"mass", BedWeights::mass}});
-  b.depth_m = s.number("depth_m", b.depth_m, left_open(0, 100));
-  b.packing = s.number("packing", b.packing,
-                       with_note(left_open(0, 0.74), "0.74 is the densest packing of spheres"));
+  b.depth_m = s.number("depth_m", b.depth_m);
+  b.packing = s.number("packing", b.packing);
   b.surface_height_m = s.number(
       "surface_height_m", b.surface_height_m,
       with_note(right_open(0, delta), "below the boundary-layer edge delta = " + format_number(delta) + " m"));
@@ -478,14 +467,13 @@ ExplicitCluster read_dust_cluster(const Reporter& rep, const toml::table& table,
                                   std::size_t index, double diameter, double density) {
   Section s(rep, &table, "dust.cluster." + std::to_string(index) + ".", CaseTable::dust_cluster);
   ExplicitCluster e;
-  const auto p = s.vec3("position_m", {0.0, 0.0, 0.0}, any_finite(),
-                        with_note(closed(0, kInf), "the ground is at z = 0"));
-  const auto v = s.vec3("velocity_mps", {0.0, 0.0, 0.0}, closed(-1000, 1000), any_finite());
+  const auto p = s.vec3("position_m", {0.0, 0.0, 0.0});
+  const auto v = s.vec3("velocity_mps", {0.0, 0.0, 0.0});
   e.position_m = {p[0], p[1], p[2]};
   e.velocity_mps = {v[0], v[1], v[2]};
-  e.diameter_m = kMicro * s.number("diameter_um", diameter / kMicro, kDiameterUm);
-  e.density_kg_m3 = s.number("density_kg_m3", density, left_open(0, 2e4));
-  e.weight = s.number("weight", e.weight, closed(0, 1e30));
+  e.diameter_m = kMicro * s.number("diameter_um", diameter / kMicro);
+  e.density_kg_m3 = s.number("density_kg_m3", density);
+  e.weight = s.number("weight", e.weight);
   s.finish();
   return e;
 }
@@ -505,16 +493,15 @@ void read_splash_keys(Section& s, BombardmentSettings& b) {
       {{"stochastic", EjectaRounding::stochastic}, {"truncate", EjectaRounding::truncate}});
   SplashEnergySettings& e = b.energy;
   e.rebound_probability_max =
-      s.number("rebound_probability_max", e.rebound_probability_max, closed(0, 1));
-  e.rebound_probability_rate_s_per_m = s.number(
-      "rebound_probability_rate_s_per_m", e.rebound_probability_rate_s_per_m, left_open(0, 100));
-  e.energy_loss = s.number("splash_energy_loss", e.energy_loss, right_open(0, 1));
-  e.momentum_loss = s.number("splash_momentum_loss", e.momentum_loss, right_open(0, 1));
+      s.number("rebound_probability_max", e.rebound_probability_max);
+  e.rebound_probability_rate_s_per_m = s.number("rebound_probability_rate_s_per_m", e.rebound_probability_rate_s_per_m);
+  e.energy_loss = s.number("splash_energy_loss", e.energy_loss);
+  e.momentum_loss = s.number("splash_momentum_loss", e.momentum_loss);
   e.ejection_speed_ratio =
-      s.number("ejection_speed_ratio", e.ejection_speed_ratio, left_open(0, 1000));
+      s.number("ejection_speed_ratio", e.ejection_speed_ratio);
   e.ejection_speed_log_sd =
-      s.number("ejection_speed_log_sd", e.ejection_speed_log_sd, closed(0, 3));
-  e.ejection_angle_deg = s.number("ejection_angle_deg", e.ejection_angle_deg, left_open(0, 90));
+      s.number("ejection_speed_log_sd", e.ejection_speed_log_sd);
+  e.ejection_angle_deg = s.number("ejection_angle_deg", e.ejection_angle_deg);
   // The energy splash's cluster mode spawns sigma points of its lognormal speeds only.
   if (b.splash == SplashModel::energy && b.spawning == EjectaSpawning::sampled)
     s.fail_table("dust.bombardment.spawning = \"sampled\" needs splash = \"paper\" "
@@ -526,19 +513,19 @@ BombardmentSettings read_dust_bombardment(const Reporter& rep, const toml::table
   BombardmentSettings b;
   b.mode = s.choice<BombardmentMode>(
       "mode", b.mode, {{"particle", BombardmentMode::particle}, {"cluster", BombardmentMode::cluster}});
-  b.plastic_pressure_pa = s.number("plastic_pressure_pa", b.plastic_pressure_pa, left_open(0, 1e8));
-  b.friction = s.number("friction", b.friction, closed(0, 10));
-  b.restitution = s.number("restitution", b.restitution, closed(0, 1));
+  b.plastic_pressure_pa = s.number("plastic_pressure_pa", b.plastic_pressure_pa);
+  b.friction = s.number("friction", b.friction);
+  b.restitution = s.number("restitution", b.restitution);
   b.spawning = s.choice<EjectaSpawning>("spawning", b.spawning,
                                         {{"sigma_points", EjectaSpawning::sigma_points},
                                          {"sampled", EjectaSpawning::sampled}});
-  b.ejecta_clusters = int(s.integer("ejecta_clusters", b.ejecta_clusters, closed(2, 64)));
-  b.bed_cell_m = s.number("bed_cell_m", b.bed_cell_m, left_open(0, 100));
+  b.ejecta_clusters = int(s.integer("ejecta_clusters", b.ejecta_clusters));
+  b.bed_cell_m = s.number("bed_cell_m", b.bed_cell_m);
   b.max_impacts_per_step =
-      int(s.integer("max_impacts_per_step", b.max_impacts_per_step, closed(1, 1000)));
-  b.repose_angle_deg = s.optional_number("repose_angle_deg", left_open(0, 89));
+      int(s.integer("max_impacts_per_step", b.max_impacts_per_step));
+  b.repose_angle_deg = s.optional_number("repose_angle_deg");
   b.slump_interval_steps =
-      long(s.integer("slump_interval_steps", b.slump_interval_steps, closed(1, 1e6)));
+      long(s.integer("slump_interval_steps", b.slump_interval_steps));
   read_splash_keys(s, b);
   s.finish();
   return b;
@@ -547,10 +534,10 @@ BombardmentSettings read_dust_bombardment(const Reporter& rep, const toml::table
 MergeSettings read_dust_merge(const Reporter& rep, const toml::table* table) {
   Section s(rep, table, "dust.merge.", CaseTable::dust_merge);
   MergeSettings m;
-  m.budget = long(s.integer("budget", m.budget, closed(10, 1e9)));
-  m.per_cell_cap = long(s.integer("per_cell_cap", m.per_cell_cap, closed(3, 1e9)));
-  m.cell_size_m = s.number("cell_size_m", m.cell_size_m, left_open(0, 1000));
-  m.velocity_bin_mps = s.number("velocity_bin_mps", m.velocity_bin_mps, left_open(0, 1000));
+  m.budget = long(s.integer("budget", m.budget));
+  m.per_cell_cap = long(s.integer("per_cell_cap", m.per_cell_cap));
+  m.cell_size_m = s.number("cell_size_m", m.cell_size_m);
+  m.velocity_bin_mps = s.number("velocity_bin_mps", m.velocity_bin_mps);
   s.finish();
   return m;
 }
@@ -558,10 +545,10 @@ MergeSettings read_dust_merge(const Reporter& rep, const toml::table* table) {
 CouplingSettings read_dust_coupling(const Reporter& rep, const toml::table* table) {
   Section s(rep, table, "dust.coupling.", CaseTable::dust_coupling);
   CouplingSettings g;
-  g.cell_m = s.number("cell_m", g.cell_m, left_open(0, 100));
-  g.saltation_height_m = s.number("saltation_height_m", g.saltation_height_m, closed(0, 100));
-  g.relaxation_s = s.number("relaxation_s", g.relaxation_s, left_open(0, 100));
-  g.floor_fraction = s.number("floor_fraction", g.floor_fraction, closed(0, 1));
+  g.cell_m = s.number("cell_m", g.cell_m);
+  g.saltation_height_m = s.number("saltation_height_m", g.saltation_height_m);
+  g.relaxation_s = s.number("relaxation_s", g.relaxation_s);
+  g.floor_fraction = s.number("floor_fraction", g.floor_fraction);
   s.finish();
   return g;
 }
@@ -582,8 +569,8 @@ void check_dust_coupling(const Reporter& rep, const toml::table* table, const Du
 // One entry of dust.flux_gates: exactly one of x_m (a plane) and r_m (a ring).
 FluxGate read_dust_flux_gate(const Reporter& rep, const toml::table& table, std::size_t index) {
   Section s(rep, &table, "dust.flux_gates." + std::to_string(index) + ".", CaseTable::dust_flux_gate);
-  const std::optional<double> x = s.optional_number("x_m", any_finite());
-  const std::optional<double> r = s.optional_number("r_m", left_open(0, 1e5));
+  const std::optional<double> x = s.optional_number("x_m");
+  const std::optional<double> r = s.optional_number("r_m");
   if (x.has_value() == r.has_value())
     s.fail_table("dust.flux_gates." + std::to_string(index) +
                  ": set exactly one of x_m (the plane x = x_m, any finite m) or r_m (the ring "
@@ -598,13 +585,13 @@ VelocityGridSettings read_dust_velocity_grid(const Reporter& rep, const toml::ta
                                              double delta) {
   Section s(rep, table, "dust.velocity_grid.", CaseTable::dust_velocity_grid);
   VelocityGridSettings g;
-  g.refresh_steps = long(s.integer("refresh_steps", g.refresh_steps, closed(0, 1e6)));
-  g.spacing_m = s.number("spacing_m", g.spacing_m, left_open(0, 100));
-  g.vertical_spacing_m = s.number("vertical_spacing_m", g.vertical_spacing_m, left_open(0, 100));
+  g.refresh_steps = long(s.integer("refresh_steps", g.refresh_steps));
+  g.spacing_m = s.number("spacing_m", g.spacing_m);
+  g.vertical_spacing_m = s.number("vertical_spacing_m", g.vertical_spacing_m);
   g.height_m = s.number(
       "height_m", g.height_m,
       with_note(left_open(delta, 1e4), "above the boundary-layer edge, the grid's bottom"));
-  g.half_width_m = s.optional_number("half_width_m", left_open(0, 1e5));
+  g.half_width_m = s.optional_number("half_width_m");
   if (!g.half_width_m && !bed)
     s.fail_table("dust.velocity_grid: set half_width_m (there is no dust.bed whose square it "
                  "would cover)");
@@ -630,8 +617,8 @@ std::vector<SizeBin> read_size_bins(const Reporter& rep, Section& s,
   for (std::size_t i = 0; i < bins.size(); ++i) {
     Section b(rep, bins[i], "dust.size_bin." + std::to_string(i) + ".", CaseTable::dust_size_bin);
     SizeBin bin;
-    bin.diameter_m = kMicro * b.number("diameter_um", bin.diameter_m / kMicro, kDiameterUm);
-    bin.mass_fraction = b.number("mass_fraction", bin.mass_fraction, left_open(0, 1));
+    bin.diameter_m = kMicro * b.number("diameter_um", bin.diameter_m / kMicro);
+    bin.mass_fraction = b.number("mass_fraction", bin.mass_fraction);
     b.finish();
     total += bin.mass_fraction;
     out.push_back(bin);
@@ -663,7 +650,7 @@ void read_saltation_keys(const Reporter& rep, Section& s, DustSettings& d) {
   }
   d.lift_off = s.choice<LiftOffModel>(
       "lift_off", d.lift_off, {{"threshold", LiftOffModel::threshold}, {"rate", LiftOffModel::rate}});
-  const std::optional<double> zeta = s.optional_number("lift_off_coefficient", left_open(0, 1e15));
+  const std::optional<double> zeta = s.optional_number("lift_off_coefficient");
   if (d.lift_off == LiftOffModel::rate && !zeta)
     s.fail_table("dust.lift_off = \"rate\" needs dust.lift_off_coefficient (zeta of "
                  "N_a = zeta (tau - tau_t), grains per N s, in (0, 1e15])");
@@ -671,19 +658,19 @@ void read_saltation_keys(const Reporter& rep, Section& s, DustSettings& d) {
   const std::vector<const toml::table*> gates = s.table_array("flux_gates");
   for (std::size_t i = 0; i < gates.size(); ++i)
     d.flux_gates.push_back(read_dust_flux_gate(rep, *gates[i], i));
-  d.flux_interval_s = s.number("flux_interval_s", d.flux_interval_s, left_open(0, 3600));
+  d.flux_interval_s = s.number("flux_interval_s", d.flux_interval_s);
 }
 
 DustSettings read_dust(const Reporter& rep, const toml::table* table, double delta) {
   Section s(rep, table, "dust.", CaseTable::dust);
   DustSettings d;
-  const std::optional<double> diameter = s.optional_number("diameter_um", kDiameterUm);
+  const std::optional<double> diameter = s.optional_number("diameter_um");
   const std::vector<const toml::table*> bins = s.table_array("size_bin");
   if (diameter && !bins.empty())
     s.fail_table("dust: set either diameter_um (one size) or [[dust.size_bin]] tables, not both");
   if (diameter) d.bins = {SizeBin{*diameter * kMicro, 1.0}};
   if (!bins.empty()) d.bins = read_size_bins(rep, s, bins);
-  d.density_kg_m3 = s.number("density_kg_m3", d.density_kg_m3, left_open(0, 2e4));
+  d.density_kg_m3 = s.number("density_kg_m3", d.density_kg_m3);
   d.drag = s.choice<DragLaw>("drag", d.drag,
                              {{"schiller_naumann", DragLaw::schiller_naumann},
                               {"stokes", DragLaw::stokes}});
@@ -691,21 +678,21 @@ DustSettings read_dust(const Reporter& rep, const toml::table* table, double del
   d.turbulence_model = s.choice<TurbulenceModel>(
       "turbulence_model", d.turbulence_model,
       {{"langevin", TurbulenceModel::langevin}, {"paper", TurbulenceModel::paper}});
-  d.threshold_A = s.number("threshold_A", d.threshold_A, left_open(0, 10));
-  d.cohesion_beta = s.number("cohesion_beta", d.cohesion_beta, closed(0, 1));
+  d.threshold_A = s.number("threshold_A", d.threshold_A);
+  d.cohesion_beta = s.number("cohesion_beta", d.cohesion_beta);
   if (const toml::table* bed = s.subtable("bed")) d.bed = read_dust_bed(rep, bed, delta);
   const std::vector<const toml::table*> placed = s.table_array("cluster");
   for (std::size_t i = 0; i < placed.size(); ++i)
     d.clusters.push_back(read_dust_cluster(rep, *placed[i], i,
                                            diameter ? *diameter * kMicro : SizeBin{}.diameter_m,
                                            d.density_kg_m3));
-  d.domain_half_width_m = s.optional_number("domain_half_width_m", left_open(0, 1e5));
-  d.domain_top_m = s.number("domain_top_m", d.domain_top_m, left_open(0, 1e5));
+  d.domain_half_width_m = s.optional_number("domain_half_width_m");
+  d.domain_top_m = s.number("domain_top_m", d.domain_top_m);
   // Empty is the same as absent (no snapshots), so that `--set dust.output_times_s=[]` can
   // switch off a case's snapshots.
-  d.output_times_s = s.number_list("output_times_s", {}, closed(0, 3600), true);
+  d.output_times_s = s.number_list("output_times_s", {}, true);
   std::sort(d.output_times_s.begin(), d.output_times_s.end());
-  d.track_points_m = s.vec2_list("track_points_m", any_finite());
+  d.track_points_m = s.vec2_list("track_points_m");
   const toml::table* bombardment = s.subtable("bombardment");
   if (bombardment) d.bombardment = read_dust_bombardment(rep, bombardment);
   if (d.bed && d.bombardment) check_bed_cells(rep, bombardment, d);
@@ -713,12 +700,12 @@ DustSettings read_dust(const Reporter& rep, const toml::table* table, double del
   if (const toml::table* g = s.subtable("velocity_grid"))
     d.velocity_grid = read_dust_velocity_grid(rep, g, d.bed, delta);
   if (s.raw("events_window_s")) {
-    const auto w = s.vec2("events_window_s", {0.0, 0.0}, closed(0, 1e6));
+    const auto w = s.vec2("events_window_s", {0.0, 0.0});
     if (w[1] < w[0]) s.fail_table("dust.events_window_s: the end must not be before the start");
     d.events_window_s = std::array<double, 2>{w[0], w[1]};
   }
-  d.events_max_rows = long(s.integer("events_max_rows", d.events_max_rows, closed(1, 1e9)));
-  d.step_interval = long(s.integer("step_interval", d.step_interval, closed(1, 1000)));
+  d.events_max_rows = long(s.integer("events_max_rows", d.events_max_rows));
+  d.step_interval = long(s.integer("step_interval", d.step_interval));
   read_saltation_keys(rep, s, d);
   // Without a size given, the 100 um default class exists only where something uses it.
   if (!diameter && bins.empty() && !d.bed && d.track_points_m.empty()) d.bins.clear();
@@ -730,19 +717,18 @@ VisibilitySettings read_visibility(const Reporter& rep, const toml::table* table
   Section s(rep, table, "visibility.", CaseTable::visibility);
   VisibilitySettings v;
   v.enabled = s.boolean("enabled", v.enabled);
-  v.eye_offset_m = s.vec3("eye_offset_m", v.eye_offset_m, closed(-1000, 1000), any_finite());
+  v.eye_offset_m = s.vec3("eye_offset_m", v.eye_offset_m);
   if (s.raw("eye_m"))
-    v.eye_m = s.vec3("eye_m", {0.0, 0.0, 0.0}, any_finite(),
-                     with_note(closed(0, kInf), "the ground is at z = 0"));
-  v.heading_deg = s.number("heading_deg", v.heading_deg, closed(-360, 360));
-  v.pitch_deg = s.number("pitch_deg", v.pitch_deg, closed(-90, 90));
-  v.fov_horizontal_deg = s.number("fov_horizontal_deg", v.fov_horizontal_deg, left_open(0, 360));
-  v.fov_vertical_deg = s.number("fov_vertical_deg", v.fov_vertical_deg, left_open(0, 180));
-  v.columns = static_cast<int>(s.integer("columns", v.columns, closed(1, 4000)));
-  v.rows = static_cast<int>(s.integer("rows", v.rows, closed(1, 4000)));
-  v.cell_m = s.number("cell_m", v.cell_m, closed(0.01, 100));
+    v.eye_m = s.vec3("eye_m", {0.0, 0.0, 0.0});
+  v.heading_deg = s.number("heading_deg", v.heading_deg);
+  v.pitch_deg = s.number("pitch_deg", v.pitch_deg);
+  v.fov_horizontal_deg = s.number("fov_horizontal_deg", v.fov_horizontal_deg);
+  v.fov_vertical_deg = s.number("fov_vertical_deg", v.fov_vertical_deg);
+  v.columns = static_cast<int>(s.integer("columns", v.columns));
+  v.rows = static_cast<int>(s.integer("rows", v.rows));
+  v.cell_m = s.number("cell_m", v.cell_m);
   v.extinction_efficiency =
-      s.number("extinction_efficiency", v.extinction_efficiency, closed(0, 10));
+      s.number("extinction_efficiency", v.extinction_efficiency);
   s.finish();
   return v;
 }

@@ -1,0 +1,170 @@
+// The fixed ranges of the numeric case keys (src/case/key_ranges.cpp): one declaration that the
+// case parser and the C API's setters both check against, and the docs generated from it.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "case/key_ranges.hpp"
+#include "case/key_schema.hpp"
+#include "dustwake.h"
+#include "dustwake/case.hpp"
+
+using namespace dustwake;
+
+namespace {
+
+const std::string kRotorCase =
+    "[run]\nthreads = 1\n"
+    "[[rotor]]\nhub_m = [0.0, 0.0, 4.912]\ncollective_deg = 7.0\nstations = 10\n"
+    "[wake]\nazimuth_step_deg = 30.0\nturns = 1.0\n[ground]\nimages = true\n";
+
+const CaseTable kAllTables[] = {
+    CaseTable::root,          CaseTable::run,           CaseTable::air,
+    CaseTable::rotor,         CaseTable::airfoil,       CaseTable::wake,
+    CaseTable::ground,        CaseTable::output,        CaseTable::ground_effect,
+    CaseTable::dust,          CaseTable::dust_bed,      CaseTable::dust_size_bin,
+    CaseTable::dust_cluster,  CaseTable::dust_bombardment, CaseTable::dust_merge,
+    CaseTable::dust_velocity_grid, CaseTable::visibility, CaseTable::dust_coupling,
+    CaseTable::dust_flux_gate};
+
+std::string case_error(const std::vector<std::string>& overrides) {
+  try {
+    parse_case(kRotorCase, overrides);
+  } catch (const CaseError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// A value outside a range: past its upper end where it has one, else below its lower end.
+double outside(const key_range::Range& r) {
+  if (std::isfinite(r.hi)) return r.hi + std::max(1.0, std::abs(r.hi));
+  return r.lo - std::max(1.0, std::abs(r.lo));
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("key ranges: every entry is a key of its table's schema, and none twice") {
+  std::set<std::pair<int, std::string>> seen;
+  for (const KeyRange& r : key_ranges()) {
+    const std::string name = std::string(case_table_path(r.table)) + "." + r.key;
+    INFO(name);
+    const std::vector<std::string>& keys = case_table_keys(r.table);
+    CHECK(std::find(keys.begin(), keys.end(), r.key) != keys.end());
+    CHECK(seen.insert({int(r.table), r.key}).second);
+  }
+  CHECK(seen.size() > 100);
+}
+
+TEST_CASE("key ranges: the parser refuses a value outside each run, air, rotor and wake number's "
+          "range, quoting the table's range") {
+  int checked = 0;
+  for (const KeyRange& r : key_ranges()) {
+    const char* prefix = r.table == CaseTable::run     ? "run."
+                         : r.table == CaseTable::air   ? "air."
+                         : r.table == CaseTable::rotor ? "rotor.0."
+                         : r.table == CaseTable::wake  ? "wake."
+                                                       : nullptr;
+    if (!prefix || (!std::isfinite(r.range.lo) && !std::isfinite(r.range.hi))) continue;
+    const bool vector = std::string(r.key) == "wind_mps" || std::string(r.key) == "hub_velocity_mps";
+    std::ostringstream value;
+    value.precision(17);
+    const double x = outside(r.range);
+    if (vector) value << "[" << x << ", 0.0, 0.0]";
+    else if (std::floor(x) == x && std::abs(x) < 1e15) value << static_cast<long long>(x);
+    else value << x;
+    const std::string key = std::string(prefix) + r.key;
+    const std::string message = case_error({key + "=" + value.str()});
+    INFO(key << " = " << value.str() << ": " << message);
+    CHECK(message.find(key) != std::string::npos);
+    CHECK(message.find(r.range.describe()) != std::string::npos);
+    ++checked;
+  }
+  CHECK(checked >= 25);
+}
+
+TEST_CASE("key ranges: a C API setter refuses what the case refuses, naming the key and its range") {
+  dw_sim* sim = nullptr;
+  REQUIRE(dw_sim_create_from_string(kRotorCase.c_str(), &sim) == DW_OK);
+  const double v[3] = {1001.0, 0.0, 0.0};
+  const double wind[3] = {0.0, 101.0, 0.0};
+  const double here[3] = {0.0, 0.0, 4.912};
+  struct Probe {
+    const char* key;
+    double value;
+    dw_status (*call)(dw_sim*, const double*, const double*);
+  };
+  const Probe probes[] = {
+      {"rotor.N.collective_deg", 41.0,
+       [](dw_sim* s, const double*, const double*) { return dw_sim_set_collective(s, 0, 41.0); }},
+      {"rotor.N.rpm", 0.0,
+       [](dw_sim* s, const double*, const double*) { return dw_sim_set_rpm(s, 0, 0.0); }},
+      {"rotor.N.cyclic_1c_deg", 21.0,
+       [](dw_sim* s, const double*, const double*) { return dw_sim_set_cyclic(s, 0, 21.0, 0.0); }},
+      {"rotor.N.hub_velocity_mps", 1001.0,
+       [](dw_sim* s, const double* at, const double* u) { return dw_sim_set_hub_motion(s, 0, at, u); }},
+      {"air.wind_mps", 101.0,
+       [](dw_sim* s, const double*, const double* u) { return dw_sim_set_wind(s, u); }},
+  };
+  for (const Probe& p : probes) {
+    const bool is_wind = std::string(p.key) == "air.wind_mps";
+    CHECK(p.call(sim, here, is_wind ? wind : v) == DW_ERR_ARGUMENT);
+    const std::string api = dw_last_error(sim);
+    const std::string range = case_key_range(p.key).range.describe();
+    INFO(p.key << ": C API says '" << api << "'");
+    CHECK(api.find(p.key) != std::string::npos);
+    CHECK(api.find(range) != std::string::npos);
+    // The case file refuses the same value with the same range.
+    std::string key = p.key;
+    if (const auto n = key.find(".N."); n != std::string::npos) key.replace(n, 3, ".0.");
+    const bool vector = key.find("_mps") != std::string::npos;
+    const std::string value = vector ? "[" + std::to_string(p.value) + ", 0.0, 0.0]"
+                                     : std::to_string(p.value);
+    const std::string from_case = case_error({key + "=" + value});
+    INFO("the case says '" << from_case << "'");
+    CHECK(from_case.find(range) != std::string::npos);
+  }
+  dw_sim_destroy(sim);
+}
+
+TEST_CASE("key ranges: docs/case_key_ranges.md is the table's own text") {
+  const std::string path = std::string(DUSTWAKE_SOURCE_DIR) + "/docs/case_key_ranges.md";
+  const std::string expected = key_ranges_markdown();
+  if (std::getenv("DUSTWAKE_REGENERATE_DOCS")) std::ofstream(path) << expected;
+  INFO("stale: regenerate with DUSTWAKE_REGENERATE_DOCS=1 build/tests/dustwake_tests "
+       "-tc='key ranges: docs*'");
+  CHECK(read_file(path) == expected);
+}
+
+TEST_CASE("key ranges: docs/case_keys.md names every key of every table") {
+  const std::string doc = read_file(std::string(DUSTWAKE_SOURCE_DIR) + "/docs/case_keys.md");
+  for (CaseTable t : kAllTables)
+    for (const std::string& key : case_table_keys(t)) {
+      const std::string name = std::string(case_table_path(t)) + "." + key;
+      INFO(name);
+      const std::string path = case_table_path(t);
+    // A key in backticks, a sub-table in brackets, a flux gate's key in its inline table.
+    const bool named = doc.find("`" + key + "`") != std::string::npos ||
+                       doc.find("[" + key + "]") != std::string::npos ||
+                       doc.find("[" + key + ".") != std::string::npos ||
+                       doc.find("." + key + "]") != std::string::npos ||
+                       doc.find("`" + path + "." + key + "`") != std::string::npos ||
+                       doc.find("{" + key + " =") != std::string::npos;
+    CHECK(named);
+    }
+}
