@@ -20,7 +20,7 @@
 #include "dustwake/simulation.hpp"
 #include "dustwake/state.hpp"
 
-#include "case/key_ranges.hpp"
+#include "case/case_keys.hpp"
 
 struct dw_sim {
   std::string case_text;             // what the handle was created from (for checkpoints)
@@ -98,11 +98,11 @@ inline void require_vector3(const double* v, const char* name, double limit = IN
   }
 }
 
-// A setter's value against its case key's fixed range (src/case/key_ranges.cpp, as a case
+// A setter's value against its case key's fixed range (src/case/case_keys.cpp, as a case
 // file is checked): the message names the argument, the key and the range.
 inline void require_in_key_range(double v, const char* name, const char* key) {
   require_finite(v, name);
-  const dustwake::key_range::Range& r = dustwake::case_key_range(key).range;
+  const dustwake::key_range::Range& r = dustwake::case_key(key).range;
   if (!r.contains(v))
     fail(DW_ERR_ARGUMENT, std::string(name) + " = " + number(v) + " is out of range: " + key +
                               " must be " + r.describe());
@@ -112,7 +112,7 @@ inline void require_in_key_range(double v, const char* name, const char* key) {
 // messages name the component, "name[k]".
 inline void require_vector3_in_key_range(const double* v, const char* name, const char* key) {
   require_pointer(v, name);
-  const dustwake::KeyRange& r = dustwake::case_key_range(key);
+  const dustwake::CaseKey& r = dustwake::case_key(key);
   for (int k = 0; k < 3; ++k) {
     const std::string component = std::string(name) + "[" + std::to_string(k) + "]";
     require_finite(v[k], component.c_str());

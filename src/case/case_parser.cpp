@@ -17,7 +17,7 @@
 #include <toml++/toml.h>
 
 #include "case/key_range.hpp"
-#include "case/key_ranges.hpp"
+#include "case/case_keys.hpp"
 #include "case/key_schema.hpp"
 #include "case/overrides.hpp"
 #include "case/presets.hpp"
@@ -69,7 +69,8 @@ class Reporter {
 /// Reads the keys of one table (which may be absent: then every key takes its default).
 /// Every key asked for must be in the key schema, and finish() checks every schema key was
 /// asked for, so key_schema.cpp and the readers below cannot drift apart. A numeric key read
-/// without a range takes its fixed range from key_ranges.cpp.
+/// without a range takes its fixed range from the key table (case_keys.cpp), and each reader
+/// checks that the table declares the key with the type it reads.
 class Section {
  public:
   Section(const Reporter& reporter, const toml::table* table, std::string prefix,
@@ -103,7 +104,7 @@ class Section {
     return integer(key, fallback, fixed(key).range);
   }
   Vec3Array vec3(const std::string& key, const Vec3Array& fallback) {
-    const KeyRange& r = fixed(key);
+    const CaseKey& r = fixed(key);
     return vec3(key, fallback, r.range, r.z);
   }
   std::vector<double> number_list(const std::string& key, const std::vector<double>& fallback,
@@ -118,7 +119,7 @@ class Section {
   }
 
   double number(const std::string& key, double fallback, const Range& range) {
-    const toml::node* n = raw(key);
+    const toml::node* n = typed(key, KeyType::number);
     if (!n) {
       // Defaults are in range except where the range depends on another key (chord < radius).
       if (!range.contains(fallback))
@@ -130,13 +131,13 @@ class Section {
   }
 
   std::optional<double> optional_number(const std::string& key, const Range& range) {
-    const toml::node* n = raw(key);
+    const toml::node* n = typed(key, KeyType::number);
     if (!n) return std::nullopt;
     return checked(key, *n, *n, to_number(key, *n), range, "must be ");
   }
 
   std::int64_t integer(const std::string& key, std::int64_t fallback, const Range& range) {
-    const toml::node* n = raw(key);
+    const toml::node* n = typed(key, KeyType::integer);
     if (!n) return fallback;
     const toml::value<std::int64_t>* i = n->as_integer();
     if (!i) fail(key, *n, "expected an integer");
@@ -146,7 +147,7 @@ class Section {
   }
 
   bool boolean(const std::string& key, bool fallback) {
-    const toml::node* n = raw(key);
+    const toml::node* n = typed(key, KeyType::boolean);
     if (!n) return fallback;
     const toml::value<bool>* b = n->as_boolean();
     if (!b) fail(key, *n, "expected true or false");
@@ -154,7 +155,7 @@ class Section {
   }
 
   std::string text(const std::string& key, const std::string& fallback) {
-    const toml::node* n = raw(key);
+    const toml::node* n = typed(key, KeyType::text);
     if (!n) return fallback;
     const toml::value<std::string>* s = n->as_string();
     if (!s) fail(key, *n, "expected a string");
@@ -165,7 +166,11 @@ class Section {
   template <typename E>
   E choice(const std::string& key, E fallback,
            const std::vector<std::pair<std::string, E>>& options) {
-    const toml::node* n = raw(key);
+    const toml::node* n = typed(key, KeyType::choice);
+    std::vector<std::string> names;
+    for (const auto& option : options) names.push_back(option.first);
+    if (names != declared(key).choices)
+      throw std::logic_error("case parser's choices of '" + full(key) + "' differ from case_keys.cpp");
     if (!n) return fallback;
     std::string allowed;  // "\"ccw\" or \"cw\""
     for (std::size_t i = 0; i < options.size(); ++i) {
@@ -182,7 +187,7 @@ class Section {
   /// An array of exactly 3 numbers, each in `each`, the third (z) also in `z`.
   Vec3Array vec3(const std::string& key, const Vec3Array& fallback, const Range& each,
                  const Range& z) {
-    const toml::node* n = raw(key);
+    const toml::node* n = typed(key, KeyType::vec3);
     if (!n) return fallback;
     const toml::array* arr = n->as_array();
     if (!arr || arr->size() != 3) fail(key, *n, "expected an array of 3 numbers");
@@ -199,7 +204,7 @@ class Section {
   /// An array of numbers, each in `each`; empty only where `may_be_empty`.
   std::vector<double> number_list(const std::string& key, const std::vector<double>& fallback,
                                   const Range& each, bool may_be_empty = false) {
-    const toml::node* n = raw(key);
+    const toml::node* n = typed(key, KeyType::list);
     if (!n) return fallback;
     const toml::array* arr = n->as_array();
     if (!arr) fail(key, *n, "expected an array of numbers");
@@ -215,13 +220,13 @@ class Section {
   /// An array of exactly 2 numbers (x, y), each in `each`.
   std::array<double, 2> vec2(const std::string& key, const std::array<double, 2>& fallback,
                              const Range& each) {
-    const toml::node* n = raw(key);
+    const toml::node* n = typed(key, KeyType::vec2);
     return n ? pair_of(key, *n, *n, each) : fallback;
   }
 
   /// An array of [x, y] pairs (may be empty), each number in `each`.
   std::vector<std::array<double, 2>> vec2_list(const std::string& key, const Range& each) {
-    const toml::node* n = raw(key);
+    const toml::node* n = typed(key, KeyType::vec2_list);
     if (!n) return {};
     const toml::array* arr = n->as_array();
     if (!arr) fail(key, *n, "expected an array of [x, y] pairs");
@@ -232,7 +237,7 @@ class Section {
 
   /// The tables of an array of tables ([[name]]), empty when absent.
   std::vector<const toml::table*> table_array(const std::string& key) {
-    const toml::node* n = raw(key);
+    const toml::node* n = typed(key, KeyType::table_array);
     if (!n) return {};
     const toml::array* arr = n->as_array();
     const auto is_table = [](const toml::node& e) { return e.is_table(); };
@@ -245,7 +250,7 @@ class Section {
 
   /// A sub-table, or nullptr when absent.
   const toml::table* subtable(const std::string& key) {
-    const toml::node* n = raw(key);
+    const toml::node* n = typed(key, KeyType::table);
     if (!n) return nullptr;
     const toml::table* t = n->as_table();
     if (!t) fail(key, *n, "expected a table");
@@ -270,9 +275,24 @@ class Section {
   }
 
  private:
-  const KeyRange& fixed(const std::string& key) const {
-    if (const KeyRange* r = find_key_range(kind_, key)) return *r;
-    throw std::logic_error("case parser reads '" + full(key) + "' with no range in key_ranges.cpp");
+  const CaseKey& declared(const std::string& key) const {
+    if (const CaseKey* k = find_case_key(kind_, key)) return *k;
+    throw std::logic_error("case parser reads '" + full(key) + "', not in case_keys.cpp");
+  }
+
+  const CaseKey& fixed(const std::string& key) const {
+    const CaseKey& k = declared(key);
+    if (k.depends)
+      throw std::logic_error("case parser reads '" + full(key) + "' without the range it depends on");
+    return k;
+  }
+
+  /// raw(), after checking that the key table declares `key` as a `type`.
+  const toml::node* typed(const std::string& key, KeyType type) {
+    if (declared(key).type != type)
+      throw std::logic_error("case parser reads '" + full(key) + "' as a " + key_type_name(type) +
+                             ", case_keys.cpp declares a " + key_type_name(declared(key).type));
+    return raw(key);
   }
 
   double to_number(const std::string& key, const toml::node& n) const {

@@ -18,7 +18,7 @@ enum class CaseTable {
   root, run, air, rotor, airfoil, wake, ground, output, ground_effect,
   dust, dust_bed, dust_size_bin, dust_cluster, dust_bombardment, dust_merge, dust_velocity_grid,
   visibility, dust_coupling,
-  dust_flux_gate
+  dust_flux_gate  // last: case_table_keys() sizes its cache by it
 };
 
 /// The keys valid directly in a table of that kind (sub-table names included).

@@ -1,5 +1,5 @@
-// The fixed ranges of the numeric case keys (src/case/key_ranges.cpp): one declaration that the
-// case parser and the C API's setters both check against, and the docs generated from it.
+// The case keys' one declaration (src/case/case_keys.cpp): the schema, the parser's ranges and
+// types, the C API's setters and the docs come from it.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "case/key_ranges.hpp"
+#include "case/case_keys.hpp"
 #include "case/key_schema.hpp"
 #include "dustwake.h"
 #include "dustwake/case.hpp"
@@ -59,29 +59,38 @@ std::string read_file(const std::string& path) {
 
 }  // namespace
 
-TEST_CASE("key ranges: every entry is a key of its table's schema, and none twice") {
+TEST_CASE("case keys: no key twice in a table, every table reachable from the top, every "
+          "choice with options, every fixed range non-empty") {
   std::set<std::pair<int, std::string>> seen;
-  for (const KeyRange& r : key_ranges()) {
-    const std::string name = std::string(case_table_path(r.table)) + "." + r.key;
+  std::set<int> reachable{int(CaseTable::root)};
+  for (const CaseKey& k : case_keys()) {
+    const std::string name = std::string(case_table_path(k.table)) + "." + k.key;
     INFO(name);
-    const std::vector<std::string>& keys = case_table_keys(r.table);
-    CHECK(std::find(keys.begin(), keys.end(), r.key) != keys.end());
-    CHECK(seen.insert({int(r.table), r.key}).second);
+    CHECK(seen.insert({int(k.table), k.key}).second);
+    if (k.type == KeyType::table || k.type == KeyType::table_array) {
+      CHECK(reachable.count(int(k.table)) == 1);  // a parent is listed before its children
+      reachable.insert(int(k.child));
+      CHECK_FALSE(case_table_keys(k.child).empty());
+    }
+    if (k.type == KeyType::choice) CHECK(k.choices.size() >= 2);
+    CHECK(k.range.lo <= k.range.hi);
+    CHECK(k.z.lo <= k.z.hi);
   }
-  CHECK(seen.size() > 100);
+  CHECK(reachable.size() == std::size(kAllTables));
+  CHECK(seen.size() > 140);
 }
 
-TEST_CASE("key ranges: the parser refuses a value outside each run, air, rotor and wake number's "
+TEST_CASE("case keys: the parser refuses a value outside each run, air, rotor and wake number's "
           "range, quoting the table's range") {
   int checked = 0;
-  for (const KeyRange& r : key_ranges()) {
+  for (const CaseKey& r : case_keys()) {
     const char* prefix = r.table == CaseTable::run     ? "run."
                          : r.table == CaseTable::air   ? "air."
                          : r.table == CaseTable::rotor ? "rotor.0."
                          : r.table == CaseTable::wake  ? "wake."
                                                        : nullptr;
     if (!prefix || (!std::isfinite(r.range.lo) && !std::isfinite(r.range.hi))) continue;
-    const bool vector = std::string(r.key) == "wind_mps" || std::string(r.key) == "hub_velocity_mps";
+    const bool vector = r.type == KeyType::vec3;
     std::ostringstream value;
     value.precision(17);
     const double x = outside(r.range);
@@ -98,7 +107,7 @@ TEST_CASE("key ranges: the parser refuses a value outside each run, air, rotor a
   CHECK(checked >= 25);
 }
 
-TEST_CASE("key ranges: a C API setter refuses what the case refuses, naming the key and its range") {
+TEST_CASE("case keys: a C API setter refuses what the case refuses, naming the key and its range") {
   dw_sim* sim = nullptr;
   REQUIRE(dw_sim_create_from_string(kRotorCase.c_str(), &sim) == DW_OK);
   const double v[3] = {1001.0, 0.0, 0.0};
@@ -125,7 +134,7 @@ TEST_CASE("key ranges: a C API setter refuses what the case refuses, naming the 
     const bool is_wind = std::string(p.key) == "air.wind_mps";
     CHECK(p.call(sim, here, is_wind ? wind : v) == DW_ERR_ARGUMENT);
     const std::string api = dw_last_error(sim);
-    const std::string range = case_key_range(p.key).range.describe();
+    const std::string range = case_key(p.key).range.describe();
     INFO(p.key << ": C API says '" << api << "'");
     CHECK(api.find(p.key) != std::string::npos);
     CHECK(api.find(range) != std::string::npos);
@@ -142,16 +151,16 @@ TEST_CASE("key ranges: a C API setter refuses what the case refuses, naming the 
   dw_sim_destroy(sim);
 }
 
-TEST_CASE("key ranges: docs/case_key_ranges.md is the table's own text") {
-  const std::string path = std::string(DUSTWAKE_SOURCE_DIR) + "/docs/case_key_ranges.md";
-  const std::string expected = key_ranges_markdown();
+TEST_CASE("case keys: docs/case_key_table.md is the table's own text") {
+  const std::string path = std::string(DUSTWAKE_SOURCE_DIR) + "/docs/case_key_table.md";
+  const std::string expected = case_key_table_markdown();
   if (std::getenv("DUSTWAKE_REGENERATE_DOCS")) std::ofstream(path) << expected;
   INFO("stale: regenerate with DUSTWAKE_REGENERATE_DOCS=1 build/tests/dustwake_tests "
-       "-tc='key ranges: docs*'");
+       "-tc='case keys: docs*'");
   CHECK(read_file(path) == expected);
 }
 
-TEST_CASE("key ranges: docs/case_keys.md names every key of every table") {
+TEST_CASE("case keys: docs/case_keys.md names every key of every table") {
   const std::string doc = read_file(std::string(DUSTWAKE_SOURCE_DIR) + "/docs/case_keys.md");
   for (CaseTable t : kAllTables)
     for (const std::string& key : case_table_keys(t)) {
