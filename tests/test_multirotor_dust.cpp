@@ -252,7 +252,9 @@ constexpr double kFourBladeCollective = 8.0550;
 TEST_CASE("coaxial counter-rotating rotor: mobilised fraction within 30% of the 4-bladed rotor's (paper Figs. 30-31)") {
   const std::vector<std::string> common = {"run.duration_s=1.5", "output.grid_points=11",
                                            "dust.output_times_s=[1.5]", "dust.bed.particles=2000",
-                                           "wake.start=\"impulsive\""};
+                                           "wake.start=\"impulsive\"",
+                                           // like for like: the coaxial example has no wall jet
+                                           "wake.ground_jet=false"};
   dustwake::Case coax = dustwake::load_case_file(example("coaxial.toml"), common);
   hold(coax, 0, kCoaxialCollective[0]);
   hold(coax, 1, kCoaxialCollective[1]);
