@@ -80,6 +80,26 @@ TEST_CASE("case keys: no key twice in a table, every table reachable from the to
   CHECK(seen.size() > 140);
 }
 
+TEST_CASE("case keys: a number's unit agrees with the unit its name states") {
+  const std::pair<const char*, const char*> suffixes[] = {
+      {"_mps2", "m/s^2"}, {"_mps", "m/s"}, {"_deg", "deg"}, {"_kg_m3", "kg/m^3"},
+      {"_pa_s", "Pa s"}, {"_s_per_m", "s/m"}, {"_pa", "Pa"}, {"_um", "um"}, {"_N", "N"}, {"_over_R", "R"},
+      {"_m", "m"}, {"_s", "s"}};
+  int named = 0;
+  for (const CaseKey& k : case_keys()) {
+    const std::string key = k.key;
+    for (const auto& [suffix, unit] : suffixes) {
+      const std::string s = suffix;
+      if (key.size() <= s.size() || key.compare(key.size() - s.size(), s.size(), s) != 0) continue;
+      INFO(key);
+      CHECK(std::string(k.unit) == unit);
+      ++named;
+      break;
+    }
+  }
+  CHECK(named > 50);
+}
+
 TEST_CASE("case keys: the parser refuses a value outside each run, air, rotor and wake number's "
           "range, quoting the table's range") {
   int checked = 0;

@@ -1,5 +1,5 @@
 // The case keys, declared once (case_keys.cpp): per key its table, name, type, and for a number
-// its fixed range, for a choice its allowed strings, for a sub-table its kind. The key schema
+// its unit and fixed range, for a choice its allowed strings, for a sub-table its kind. The key schema
 // (unknown keys, "did you mean") and the parser's checks come from it, the C API's setters
 // check against and quote its ranges, and docs/case_key_table.md is generated from it.
 #pragma once
@@ -31,6 +31,7 @@ struct CaseKey {
   CaseTable table;
   const char* key;
   KeyType type;
+  const char* unit;                   ///< SI, as in the key's name ("m", "deg"); "" for none
   key_range::Range range;             ///< numbers: of the value, or of each component
   key_range::Range z;                 ///< 3-vectors: the third component's own range
   std::vector<std::string> choices;   ///< choice: the allowed strings
