@@ -11,9 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "capi_handle.hpp"
 #include "dustwake.h"
 
 namespace {
+
+using dustwake::testing::Handle;
 
 // tests/test_capi.cpp's bombardment case: grains lift, hop, impact and eject.
 const char* const kParticleCase =
@@ -29,19 +32,6 @@ const char* const kMergeCase =
     "[dust.bed]\nsize_m = 4.0\nparticles = 500\n"
     "[dust.bombardment]\nmode = \"cluster\"\nejecta_clusters = 2\n"
     "[dust.merge]\nbudget = 400\n";
-
-struct Handle {
-  dw_sim* sim = nullptr;
-  explicit Handle(const std::string& toml) {
-    const dw_status s = dw_sim_create_from_string(toml.c_str(), &sim);
-    INFO(std::string(dw_last_error(nullptr)));
-    REQUIRE(s == DW_OK);
-  }
-  ~Handle() { dw_sim_destroy(sim); }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  operator dw_sim*() const { return sim; }
-};
 
 void step(dw_sim* sim, double dt) {
   const dw_status s = dw_sim_step(sim, dt);

@@ -9,9 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "capi_handle.hpp"
 #include "dustwake.h"
 
 namespace {
+
+using dustwake::testing::Handle;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -22,19 +25,6 @@ std::string small_rotor_case(const std::string& rotor_extra = "") {
          rotor_extra +
          "[wake]\nazimuth_step_deg = 30.0\nturns = 1.0\n[ground]\nimages = true\n";
 }
-
-struct Handle {
-  dw_sim* sim = nullptr;
-  explicit Handle(const std::string& toml) {
-    const dw_status s = dw_sim_create_from_string(toml.c_str(), &sim);
-    INFO(dw_last_error(nullptr));
-    REQUIRE(s == DW_OK);
-  }
-  ~Handle() { dw_sim_destroy(sim); }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  operator dw_sim*() const { return sim; }
-};
 
 struct Loads {
   double force[3], moment[3];

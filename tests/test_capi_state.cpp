@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "capi_handle.hpp"
 #include "dustwake.h"
 #include "dustwake/case.hpp"
 #include "dustwake/dust_cloud.hpp"
@@ -20,6 +21,8 @@
 #include "scratch_dir.hpp"
 
 namespace {
+
+using dustwake::testing::Handle;
 
 // The Bo105 rotor at z/R = 1 with a one-turn wake at 30 deg steps (12 steps per revolution),
 // in a 20 m/s wind blowing down a little over a bed with bombardment in cluster mode (merging
@@ -39,20 +42,6 @@ std::string bombardment_case(const std::string& rotor_control = "collective_deg 
          "[[dust.cluster]]\nposition_m = [3.0, 0.0, 0.2]\nvelocity_mps = [0.0, 0.0, -8.0]\n"
          "diameter_um = 300\nweight = 1000\n";
 }
-
-struct Handle {
-  dw_sim* sim = nullptr;
-  explicit Handle(dw_sim* s) : sim(s) {}
-  explicit Handle(const std::string& toml) {
-    const dw_status s = dw_sim_create_from_string(toml.c_str(), &sim);
-    INFO(std::string(dw_last_error(nullptr)));
-    REQUIRE(s == DW_OK);
-  }
-  ~Handle() { dw_sim_destroy(sim); }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  operator dw_sim*() const { return sim; }
-};
 
 std::vector<unsigned char> state_of(const dw_sim* sim) {
   size_t size = 0;
