@@ -80,6 +80,30 @@ TEST_CASE("case keys: no key twice in a table, every table reachable from the to
   CHECK(seen.size() > 140);
 }
 
+// Every table present and empty (with the keys some require), so that the parser reads every key
+// of every table without a value and takes its default.
+const std::string kEveryTableEmpty =
+    "[run]\n[air]\n[[rotor]]\ncollective_deg = 8.0\n[rotor.airfoil]\n[wake]\n[ground]\n"
+    "[output]\n[ground_effect]\n[visibility]\n"
+    "[dust]\n[[dust.size_bin]]\n[dust.bed]\n[[dust.cluster]]\n[dust.bombardment]\n[dust.merge]\n"
+    "[dust.coupling]\n[dust.velocity_grid]\n[[dust.flux_gates]]\nx_m = 0.0\n";
+
+TEST_CASE("case keys: every default the parser takes is the one the table declares, and every "
+          "key has a meaning") {
+  // The parser throws std::logic_error where a default it takes differs from case_keys.cpp's
+  // (or where it takes none and the table declares one).
+  CHECK_NOTHROW(parse_case(kEveryTableEmpty));
+  CHECK_NOTHROW(parse_case(""));
+  const Case c = parse_case(kEveryTableEmpty);
+  CHECK(c.run.duration_s == doctest::Approx(std::stod(case_key("run.duration_s").fallback.text)));
+  for (const CaseKey& k : case_keys()) {
+    INFO(case_table_path(k.table), ".", k.key);
+    CHECK_FALSE(k.meaning.empty());
+    CHECK_FALSE(k.fallback.text.empty());
+    if (k.depends) CHECK_FALSE(k.range_rule.empty());
+  }
+}
+
 TEST_CASE("case keys: a number's unit agrees with the unit its name states") {
   const std::pair<const char*, const char*> suffixes[] = {
       {"_mps2", "m/s^2"}, {"_mps", "m/s"}, {"_deg", "deg"}, {"_kg_m3", "kg/m^3"},
@@ -180,20 +204,16 @@ TEST_CASE("case keys: docs/case_key_table.md is the table's own text") {
   CHECK(read_file(path) == expected);
 }
 
-TEST_CASE("case keys: docs/case_keys.md names every key of every table") {
+TEST_CASE("case keys: docs/case_keys.md names every table (its keys are in the generated page)") {
   const std::string doc = read_file(std::string(DUSTWAKE_SOURCE_DIR) + "/docs/case_keys.md");
-  for (CaseTable t : kAllTables)
-    for (const std::string& key : case_table_keys(t)) {
-      const std::string name = std::string(case_table_path(t)) + "." + key;
-      INFO(name);
-      const std::string path = case_table_path(t);
-    // A key in backticks, a sub-table in brackets, a flux gate's key in its inline table.
-    const bool named = doc.find("`" + key + "`") != std::string::npos ||
-                       doc.find("[" + key + "]") != std::string::npos ||
-                       doc.find("[" + key + ".") != std::string::npos ||
-                       doc.find("." + key + "]") != std::string::npos ||
-                       doc.find("`" + path + "." + key + "`") != std::string::npos ||
-                       doc.find("{" + key + " =") != std::string::npos;
-    CHECK(named);
-    }
+  for (CaseTable t : kAllTables) {
+    std::string path = case_table_path(t);
+    if (path.empty()) continue;
+    // rotor.N.airfoil -> rotor.airfoil, dust.cluster.N -> dust.cluster: as a case writes them
+    for (std::size_t at; (at = path.find(".N")) != std::string::npos;) path.erase(at, 2);
+    INFO(path);
+    // a table as [path] or [[path]]; the flux gates, an array of inline tables, as `path`
+    CHECK((doc.find("[" + path + "]") != std::string::npos ||
+           doc.find("`" + path + "`") != std::string::npos));
+  }
 }

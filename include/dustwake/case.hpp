@@ -3,7 +3,9 @@
 // A Case is built only by parse_case() (src/case/), which checks every value against its
 // allowed range and rejects unknown keys; code that receives a Case may rely on it being
 // valid. All quantities are SI (metres, seconds, kilograms, radians unless a name says _deg).
-// The TOML key that sets each field is given in its comment.
+// The TOML key that sets each field is given in its comment. Every key's range, default and
+// meaning are declared once in src/case/case_keys.cpp (the parser checks the defaults below
+// against it), and docs/case_key_table.md is generated from there.
 #pragma once
 
 #include <array>

@@ -1,6 +1,7 @@
-// The case keys, declared once (case_keys.cpp): per key its table, name, type, and for a number
-// its unit and fixed range, for a choice its allowed strings, for a sub-table its kind. The key schema
-// (unknown keys, "did you mean") and the parser's checks come from it, the C API's setters
+// The case keys, declared once (case_keys.cpp): per key its table, name, type, default and
+// meaning, for a number its unit and range, for a choice its allowed strings, for a sub-table
+// its kind. The key schema (unknown keys, "did you mean") and the parser's checks come from it
+// (the parser checks every default it takes against the declared one), the C API's setters
 // check against and quote its ranges, and docs/case_key_table.md is generated from it.
 #pragma once
 
@@ -27,16 +28,45 @@ enum class KeyType {
   table_array,  ///< an array of tables [[name]] of kind `child`
 };
 
+/// What an absent key means.
+enum class DefaultKind {
+  none,   ///< nothing: the key is optional (a feature off, a value required elsewhere)
+  value,  ///< the TOML literal `text` ("3", "[0, 0, 0]", "\"ccw\"", "true")
+  rule,   ///< a value that follows from other keys, as `text` says ("0.05 R of rotor 0")
+};
+
+struct KeyDefault {
+  DefaultKind kind = DefaultKind::none;
+  std::string text;  ///< value: the literal; rule: the rule; none: what absence means
+};
+
 struct CaseKey {
-  CaseTable table;
-  const char* key;
-  KeyType type;
-  const char* unit;                   ///< SI, as in the key's name ("m", "deg"); "" for none
+  CaseTable table = CaseTable::root;
+  const char* key = "";
+  KeyType type = KeyType::number;
+  const char* unit = "";              ///< SI, as in the key's name ("m", "deg"); "" for none
   key_range::Range range;             ///< numbers: of the value, or of each component
   key_range::Range z;                 ///< 3-vectors: the third component's own range
   std::vector<std::string> choices;   ///< choice: the allowed strings
   CaseTable child = CaseTable::root;  ///< table, table_array: the sub-table's kind
   bool depends = false;  ///< a number whose range the parser sets from another key's value
+  std::string range_rule;  ///< depends: that range in words, for the docs
+  KeyDefault fallback;     ///< what an absent key means
+  std::string meaning;     ///< one line: what the key sets
+
+  CaseKey def(std::string literal) && { return with({DefaultKind::value, std::move(literal)}); }
+  CaseKey rule(std::string text) && { return with({DefaultKind::rule, std::move(text)}); }
+  CaseKey absent(std::string text) && { return with({DefaultKind::none, std::move(text)}); }
+  CaseKey doc(std::string text) && {
+    meaning = std::move(text);
+    return std::move(*this);
+  }
+
+ private:
+  CaseKey with(KeyDefault d) {
+    fallback = std::move(d);
+    return std::move(*this);
+  }
 };
 
 /// Every key, table by table in the order the docs list them.

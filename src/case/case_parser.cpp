@@ -43,6 +43,41 @@ std::string show(const toml::node& n) {
   return os.str();
 }
 
+/// A default as the parser holds it, to compare with the key table's literal: the numbers of a
+/// number, integer, boolean or vector, or the string of a text or choice.
+struct Plain {
+  std::vector<double> numbers;
+  std::optional<std::string> text;
+};
+
+Plain plain(double x) { return {{x}, std::nullopt}; }
+Plain plain(const std::string& s) { return {{}, s}; }
+template <std::size_t N>
+Plain plain(const std::array<double, N>& v) { return {{v.begin(), v.end()}, std::nullopt}; }
+Plain plain(const std::vector<double>& v) { return {v, std::nullopt}; }
+
+/// The key table's literal ("3", "[0.0, 0.0, 1.0]", "\"ccw\"", "true") as a Plain.
+Plain plain_literal(const std::string& literal) {
+  const toml::table t = toml::parse("v = " + literal);
+  const toml::node& v = *t.get("v");
+  if (const toml::value<std::string>* s = v.as_string()) return plain(s->get());
+  if (const toml::value<bool>* b = v.as_boolean()) return plain(b->get() ? 1.0 : 0.0);
+  Plain p;
+  const auto add = [&p](const toml::node& e) { p.numbers.push_back(e.value<double>().value()); };
+  if (const toml::array* arr = v.as_array())
+    for (const toml::node& e : *arr) add(e);
+  else
+    add(v);
+  return p;
+}
+
+bool same(const Plain& a, const Plain& b) {
+  if (a.text != b.text || a.numbers.size() != b.numbers.size()) return false;
+  for (std::size_t i = 0; i < a.numbers.size(); ++i)  // 1e-12: a unit conversion's rounding
+    if (std::abs(a.numbers[i] - b.numbers[i]) > 1e-12 * std::abs(b.numbers[i])) return false;
+  return true;
+}
+
 /// Throws CaseError prefixed with where the offending value came from: "file:line: " for the
 /// case text, "override 'key=value': " for a value set by an override.
 class Reporter {
@@ -125,20 +160,23 @@ class Section {
       if (!range.contains(fallback))
         reporter_.fail(table_, full(key) + " = " + format_number(fallback) +
                                    " (the default): must be " + range.describe());
-      return fallback;
+      return took_default(key, fallback);
     }
     return checked(key, *n, *n, to_number(key, *n), range, "must be ");
   }
 
   std::optional<double> optional_number(const std::string& key, const Range& range) {
     const toml::node* n = typed(key, KeyType::number);
-    if (!n) return std::nullopt;
+    if (!n) {
+      took_no_default(key);
+      return std::nullopt;
+    }
     return checked(key, *n, *n, to_number(key, *n), range, "must be ");
   }
 
   std::int64_t integer(const std::string& key, std::int64_t fallback, const Range& range) {
     const toml::node* n = typed(key, KeyType::integer);
-    if (!n) return fallback;
+    if (!n) return took_default(key, fallback);
     const toml::value<std::int64_t>* i = n->as_integer();
     if (!i) fail(key, *n, "expected an integer");
     if (!range.contains(static_cast<double>(i->get())))
@@ -148,7 +186,7 @@ class Section {
 
   bool boolean(const std::string& key, bool fallback) {
     const toml::node* n = typed(key, KeyType::boolean);
-    if (!n) return fallback;
+    if (!n) return took_default(key, fallback);
     const toml::value<bool>* b = n->as_boolean();
     if (!b) fail(key, *n, "expected true or false");
     return b->get();
@@ -156,7 +194,7 @@ class Section {
 
   std::string text(const std::string& key, const std::string& fallback) {
     const toml::node* n = typed(key, KeyType::text);
-    if (!n) return fallback;
+    if (!n) return took_default(key, fallback);
     const toml::value<std::string>* s = n->as_string();
     if (!s) fail(key, *n, "expected a string");
     return s->get();
@@ -171,7 +209,11 @@ class Section {
     for (const auto& option : options) names.push_back(option.first);
     if (names != declared(key).choices)
       throw std::logic_error("case parser's choices of '" + full(key) + "' differ from case_keys.cpp");
-    if (!n) return fallback;
+    if (!n) {
+      for (const auto& [name, value] : options)
+        if (value == fallback) took_default(key, name);
+      return fallback;
+    }
     std::string allowed;  // "\"ccw\" or \"cw\""
     for (std::size_t i = 0; i < options.size(); ++i) {
       if (i > 0) allowed += i + 1 == options.size() ? " or " : ", ";
@@ -188,7 +230,7 @@ class Section {
   Vec3Array vec3(const std::string& key, const Vec3Array& fallback, const Range& each,
                  const Range& z) {
     const toml::node* n = typed(key, KeyType::vec3);
-    if (!n) return fallback;
+    if (!n) return took_default(key, fallback);
     const toml::array* arr = n->as_array();
     if (!arr || arr->size() != 3) fail(key, *n, "expected an array of 3 numbers");
     Vec3Array v{};
@@ -205,7 +247,7 @@ class Section {
   std::vector<double> number_list(const std::string& key, const std::vector<double>& fallback,
                                   const Range& each, bool may_be_empty = false) {
     const toml::node* n = typed(key, KeyType::list);
-    if (!n) return fallback;
+    if (!n) return took_default(key, fallback);
     const toml::array* arr = n->as_array();
     if (!arr) fail(key, *n, "expected an array of numbers");
     if (arr->empty() && !may_be_empty) fail(key, *n, "must not be empty");
@@ -221,13 +263,16 @@ class Section {
   std::array<double, 2> vec2(const std::string& key, const std::array<double, 2>& fallback,
                              const Range& each) {
     const toml::node* n = typed(key, KeyType::vec2);
-    return n ? pair_of(key, *n, *n, each) : fallback;
+    return n ? pair_of(key, *n, *n, each) : took_default(key, fallback);
   }
 
   /// An array of [x, y] pairs (may be empty), each number in `each`.
   std::vector<std::array<double, 2>> vec2_list(const std::string& key, const Range& each) {
     const toml::node* n = typed(key, KeyType::vec2_list);
-    if (!n) return {};
+    if (!n) {
+      took_no_default(key);
+      return {};
+    }
     const toml::array* arr = n->as_array();
     if (!arr) fail(key, *n, "expected an array of [x, y] pairs");
     std::vector<std::array<double, 2>> out;
@@ -275,6 +320,35 @@ class Section {
   }
 
  private:
+  /// `key` is absent and the reader takes `fallback`: the key table must declare it as the
+  /// default (or as a rule of other keys), so the docs' defaults are the parser's.
+  template <typename T>
+  const T& took_default(const std::string& key, const T& fallback) const {
+    const KeyDefault& d = declared(key).fallback;
+    const bool as_declared = d.kind == DefaultKind::rule ||
+                             (d.kind == DefaultKind::value &&
+                              same(plain_literal(d.text), plain(fallback)));
+    if (!as_declared)
+      throw std::logic_error("case parser's default of '" + full(key) +
+                             "' differs from case_keys.cpp's");
+    return fallback;
+  }
+  bool took_default(const std::string& key, bool fallback) const {
+    took_default(key, fallback ? 1.0 : 0.0);
+    return fallback;
+  }
+  std::int64_t took_default(const std::string& key, std::int64_t fallback) const {
+    took_default(key, static_cast<double>(fallback));
+    return fallback;
+  }
+
+  /// `key` is absent and the reader has no default: the key table must not declare one.
+  void took_no_default(const std::string& key) const {
+    if (declared(key).fallback.kind == DefaultKind::value)
+      throw std::logic_error("case_keys.cpp declares a default of '" + full(key) +
+                             "', the case parser takes none");
+  }
+
   const CaseKey& declared(const std::string& key) const {
     if (const CaseKey* k = find_case_key(kind_, key)) return *k;
     throw std::logic_error("case parser reads '" + full(key) + "', not in case_keys.cpp");
