@@ -66,8 +66,12 @@ std::vector<double> height_octaves(const dustwake::DustCloud& cloud) {
 TEST_CASE("bombardment modes: cluster mode against particle mode on the Bo105 100 um case") {
   // The paper's turbulence (Eq. 17), under which the modes' equivalence was established: with
   // the Langevin model a cluster's grains share one air fluctuation (docs/validation.md).
-  const std::vector<std::string> overrides{"run.duration_s = 0.85", "dust.bed.particles = 5000",
-                                           "dust.turbulence_model = \"paper\""};
+  // The bed at the image plane without the wall jet: the flow this stored answer was measured
+  // in (the example has since taken the paper's bed geometry, whose cascade is heavier).
+  const std::vector<std::string> overrides{
+      "run.duration_s = 0.85", "dust.bed.particles = 5000", "dust.turbulence_model = \"paper\"",
+      "dust.bed.surface_height_m = 0.0", "ground.bl_thickness_m = 0.2456",
+      "wake.ground_jet = false"};
   const dustwake::Case particle = dustwake::load_case_file(
       std::string(DUSTWAKE_SOURCE_DIR) + "/examples/bombardment_100um.toml", overrides);
   REQUIRE(particle.dust->bombardment->mode == dustwake::BombardmentMode::particle);
