@@ -103,3 +103,10 @@ TEST_CASE("vortex ring approaching the ground: slows, expands, never crosses z =
   CHECK(landing.max_radius > 1.5 * radius);  // spreads radially along the ground
   CHECK(landing.min_z > 0.0);
 }
+
+TEST_CASE("markers a step carried below the image plane go back to their mirror points") {
+  std::vector<double> y{1.0, 2.0, -0.01, -3.0, 0.5, 0.3, 0.0, 0.0, 0.0};
+  dustwake::wake::mirror_markers_above_ground(y);
+  const std::vector<double> mirrored{1.0, 2.0, 0.01, -3.0, 0.5, 0.3, 0.0, 0.0, 0.0};
+  CHECK(y == mirrored);
+}

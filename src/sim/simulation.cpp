@@ -357,6 +357,7 @@ struct Simulation::Impl {
       }
     };
     integrator.advance(y, t, t + step_dt, rhs);
+    if (images()) wake::mirror_markers_above_ground(y);
     cursor = y.data();
     for (auto& w : wakes) {
       w->scatter(cursor);

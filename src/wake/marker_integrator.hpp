@@ -27,6 +27,13 @@
 
 namespace dustwake::wake {
 
+/// With ground images the plane z = 0 is a streamline of the flow, so no marker crosses it; one
+/// that a finite step carried across (beside a vortex and its image, whose velocities there are
+/// large and opposite) is put back at its mirror point: z -> |z|. y holds 3 numbers a marker.
+inline void mirror_markers_above_ground(std::vector<double>& y) {
+  for (std::size_t i = 2; i < y.size(); i += 3) y[i] = std::abs(y[i]);
+}
+
 class MarkerIntegrator {
  public:
   /// Right-hand side: ydot = f(t, y), both of length n (3 per marker).
