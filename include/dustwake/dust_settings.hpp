@@ -32,7 +32,7 @@ struct BedSettings {
   /// dust.bed.center_m: centre of the square [x, y], m; absent = under rotor 0's hub
   std::optional<std::array<double, 2>> center_m;
   BedWeights weights = BedWeights::unit;  ///< dust.bed.weights: "unit" | "mass"
-  double depth_m = 0.24;    ///< dust.bed.depth_m: erodible depth z_soil, (0, 100] (SPEC 0)
+  double depth_m = 0.24;    ///< dust.bed.depth_m: erodible depth below the surface, (0, 100]
   double packing = 0.6;     ///< dust.bed.packing: solid volume fraction of the bed, (0, 0.74]
   /// dust.bed.surface_height_m: height z_s of the soil surface above the image plane z = 0,
   /// where grains rest, impact and deposit, m, [0, delta). The paper's reference cases use

@@ -271,7 +271,7 @@ const std::vector<CaseKey>& all_keys() {
           .doc("centre of the square"),
       choice(CaseTable::dust_bed, "weights", {"unit", "mass"}).def("\"unit\"")
           .doc("a cluster is one grain (the paper's), or carries the bed's mass"),
-      number(CaseTable::dust_bed, "depth_m", "m", left_open(0, 100)).def("0.24").doc("erodible depth z_soil (SPEC 0)"),
+      number(CaseTable::dust_bed, "depth_m", "m", left_open(0, 100)).def("0.24").doc("erodible depth of the bed below its surface"),
       number(CaseTable::dust_bed, "packing", "", with_note(left_open(0, 0.74), "0.74 is the densest packing of spheres")).def("0.6")
           .doc("solid volume fraction of the bed"),
       depends(CaseTable::dust_bed, "surface_height_m", "m", KeyType::number, "in [0, delta)").def("0.0")
